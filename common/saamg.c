@@ -254,24 +254,251 @@ out:
     return rc;
 }
 
-/* T = A^T (rows sorted). */
-static int transpose(const csr *A, csr *T)
+/* A_c = P^T A P in one pass over the fine rows, without A P or P^T (at 40^3 hexahedra
+ * those were 14.1 and 5.3 million entries, 0.23 GB of the run's 0.93 GB peak, freshly
+ * faulted; common/hugepage.h says why fresh pages cost here). The coarse unknowns are
+ * grouped by aggregate (cagg[K], consecutive per aggregate: tentative's numbering), so
+ * A_c is stored while it is summed as dense blocks, one per pair of aggregates (aK, aJ)
+ * (rank(aK) x rank(aJ)), found in a hash table. For each row group of A (rows with one
+ * pattern: a node's), the rows of A P are formed as in spgemm (block_row), scattered into
+ * dense per-aggregate columns, and every run of rows of the group with one P pattern adds
+ * P_i^T (A P)_i block by block: the same products as P^T (A P), summed in another order
+ * (so A_c agrees to round-off). The pattern is the union of the blocks met, the same as
+ * the two products' (both count every pair (K, J) with P_iK (A P)_iJ formed); columns
+ * come sorted within each row. */
+typedef struct {
+    long nb, cap, hs, pool_n, pool_cap;
+    long *key;       /* per table slot: aK * na + aJ, or -1 */
+    long *slot_b;    /* per table slot: its block */
+    int *bk, *bj;    /* per block: aggregates */
+    long *boff;      /* per block: offset in pool (rank(aK) x rank(aJ), row-major) */
+    double *pool;
+} gblocks;
+
+static void gblocks_free(gblocks *t)
 {
-    long nnz = A->rp[A->n];
-    CM_TRY(csr_alloc(T, A->m, A->n, nnz));
-    for (long k = 0; k < nnz; k++) T->rp[A->ci[k] + 1]++;
-    for (int j = 0; j < A->m; j++) T->rp[j + 1] += T->rp[j];
-    long *next = malloc((size_t)(A->m > 0 ? A->m : 1) * sizeof(long));
-    if (!next) { csr_free(T); CM_FAIL(CM_ERR_NOMEM, "saamg: out of memory"); }
-    memcpy(next, T->rp, (size_t)A->m * sizeof(long));
-    for (int i = 0; i < A->n; i++)
-        for (long k = A->rp[i]; k < A->rp[i + 1]; k++) {
-            long p = next[A->ci[k]]++;
-            T->ci[p] = i;
-            T->v[p] = A->v[k];
-        }
-    free(next);
+    free(t->key); free(t->slot_b); free(t->bk); free(t->bj); free(t->boff); free(t->pool);
+    memset(t, 0, sizeof *t);
+}
+
+static int gblocks_rehash(gblocks *t, long hs)
+{
+    long *key = malloc((size_t)hs * sizeof(long)), *sb = malloc((size_t)hs * sizeof(long));
+    if (!key || !sb) { free(key); free(sb); return CM_ERR_NOMEM; }
+    for (long s = 0; s < hs; s++) key[s] = -1;
+    for (long s = 0; s < t->hs; s++) {
+        if (t->key[s] < 0) continue;
+        unsigned long long h = (unsigned long long)t->key[s] * 0x9e3779b97f4a7c15ULL;
+        long q = (long)(h >> 20) & (hs - 1);
+        while (key[q] >= 0) q = (q + 1) & (hs - 1);
+        key[q] = t->key[s]; sb[q] = t->slot_b[s];
+    }
+    free(t->key); free(t->slot_b);
+    t->key = key; t->slot_b = sb; t->hs = hs;
     return CM_OK;
+}
+
+/* The block (aK, aJ) (created, zeroed, when new); NULL when out of memory. */
+static double *gblocks_get(gblocks *t, int na, int aK, int aJ, const int *rank)
+{
+    long k = (long)aK * na + aJ;
+    unsigned long long h = (unsigned long long)k * 0x9e3779b97f4a7c15ULL;
+    long q = (long)(h >> 20) & (t->hs - 1);
+    while (t->key[q] >= 0) {
+        if (t->key[q] == k) return t->pool + t->boff[t->slot_b[q]];
+        q = (q + 1) & (t->hs - 1);
+    }
+    long sz = (long)rank[aK] * rank[aJ];
+    if (t->nb == t->cap) {
+        long nc = t->cap ? 2 * t->cap : 1024;
+        int *b1 = realloc(t->bk, (size_t)nc * sizeof(int));
+        if (b1) t->bk = b1;
+        int *b2 = realloc(t->bj, (size_t)nc * sizeof(int));
+        if (b2) t->bj = b2;
+        long *b3 = realloc(t->boff, (size_t)nc * sizeof(long));
+        if (b3) t->boff = b3;
+        if (!b1 || !b2 || !b3) return NULL;
+        t->cap = nc;
+    }
+    if (t->pool_n + sz > t->pool_cap) {
+        long nc = t->pool_cap ? 2 * t->pool_cap : 36L * 1024;
+        while (nc < t->pool_n + sz) nc *= 2;
+        double *p = realloc(t->pool, (size_t)nc * sizeof(double));
+        if (!p) return NULL;
+        t->pool = p; t->pool_cap = nc;
+    }
+    long b = t->nb++;
+    t->bk[b] = aK; t->bj[b] = aJ; t->boff[b] = t->pool_n;
+    memset(t->pool + t->pool_n, 0, (size_t)sz * sizeof(double));
+    t->pool_n += sz;
+    t->key[q] = k; t->slot_b[q] = b;
+    if (2 * t->nb > t->hs && gblocks_rehash(t, 2 * t->hs) != CM_OK) return NULL;
+    return t->pool + t->boff[b];
+}
+
+/* blk (rK x rJ) += pk^T pj over h rows (pk, pj: SA_GMAX values per coarse unknown);
+ * inlined with constant shapes for the common ones. */
+static inline void blk_add(double *blk, const double *pk, const double *pj, int rK, int rJ, int h)
+{
+    for (int kk = 0; kk < rK; kk++)
+        for (int jj = 0; jj < rJ; jj++) {
+            double s = 0.0;
+            for (int c = 0; c < h; c++) s += pk[kk * SA_GMAX + c] * pj[jj * SA_GMAX + c];
+            blk[kk * rJ + jj] += s;
+        }
+}
+
+static int galerkin(const csr *A, const csr *P, const int *cagg, int na, csr *C)
+{
+    int n = A->n, nc = P->m, rc = CM_OK;
+    int *ag = NULL, *bg = NULL, *mark = NULL, *loc = NULL, *cols = NULL, *afirst = NULL, *rank = NULL;
+    int *amark = NULL, *aloc = NULL, *alist = NULL, *kmark = NULL, *kloc = NULL, *klist = NULL;
+    long *border = NULL, *bptr = NULL;
+    double *acc = NULL, *apd = NULL, *pd = NULL;
+    gblocks t;
+    memset(&t, 0, sizeof t);
+    memset(C, 0, sizeof *C);
+    int m1 = nc > 0 ? nc : 1, a1 = na > 0 ? na : 1;
+    mark = malloc((size_t)m1 * sizeof(int)); loc = malloc((size_t)m1 * sizeof(int)); cols = malloc((size_t)m1 * sizeof(int));
+    acc = malloc((size_t)m1 * SA_GMAX * sizeof(double));
+    afirst = malloc((size_t)a1 * sizeof(int)); rank = calloc((size_t)a1, sizeof(int));
+    amark = malloc((size_t)a1 * sizeof(int)); aloc = malloc((size_t)a1 * sizeof(int)); alist = malloc((size_t)a1 * sizeof(int));
+    kmark = malloc((size_t)a1 * sizeof(int)); kloc = malloc((size_t)a1 * sizeof(int)); klist = malloc((size_t)a1 * sizeof(int));
+    if (!mark || !loc || !cols || !acc || !afirst || !rank || !amark || !aloc || !alist || !kmark || !kloc || !klist) goto nomem;
+    if ((rc = row_groups(A, &ag)) != CM_OK || (rc = row_groups(P, &bg)) != CM_OK) goto out;
+    for (int a = 0; a < na; a++) { afirst[a] = -1; amark[a] = kmark[a] = -1; }
+    for (int K = 0; K < nc; K++) {
+        int a = cagg[K];
+        if (afirst[a] < 0) afirst[a] = K;
+        if (K != afirst[a] + rank[a]) {   /* not consecutive: tentative's numbering broken */
+            rc = cm_error_set_at(__FILE__, __LINE__, CM_ERR_INTERNAL, "saamg: coarse unknowns of aggregate %d not consecutive", a);
+            goto out;
+        }
+        rank[a]++;
+    }
+    for (int j = 0; j < nc; j++) mark[j] = -1;
+    long hs = 1024;
+    while (hs < 4L * na) hs <<= 1;
+    t.hs = 0;
+    if (gblocks_rehash(&t, hs) != CM_OK) goto nomem;
+    for (int i0 = 0; i0 < n;) {
+        int g = 1;
+        while (i0 + g < n && ag[i0 + g] == i0) g++;
+        /* rows i0 .. i0 + g of A P (as spgemm's numeric pass) */
+        long ks = A->rp[i0], ke = A->rp[i0 + 1];
+        int nl = 0;
+        for (long k = ks; k < ke;) {
+            int r = A->ci[k], d = col_block(A, k, ke, bg, P->n, r);
+            double a[SA_GMAX][SA_GMAX];
+            for (int c = 0; c < g; c++)
+                for (int q = 0; q < d; q++) a[c][q] = A->v[A->rp[i0 + c] + (k - ks) + q];
+            switch (g * 8 + d) {
+            case 3 * 8 + 3: nl = block_row(P, r, a, 3, 3, i0, mark, loc, cols, acc, nl); break;
+            case 6 * 8 + 6: nl = block_row(P, r, a, 6, 6, i0, mark, loc, cols, acc, nl); break;
+            default: nl = block_row(P, r, a, g, d, i0, mark, loc, cols, acc, nl); break;
+            }
+            k += d;
+        }
+        /* the columns by aggregate: apd[(la * SA_MAX_MODES + jj) * SA_GMAX + c] */
+        int nla = 0;
+        for (int l = 0; l < nl; l++) {
+            int aJ = cagg[cols[l]];
+            if (amark[aJ] != i0) { amark[aJ] = i0; aloc[aJ] = nla; alist[nla++] = aJ; }
+        }
+        double *ap2 = realloc(apd, (size_t)(nla > 0 ? nla : 1) * SA_MAX_MODES * SA_GMAX * sizeof(double));
+        if (!ap2) goto nomem;
+        apd = ap2;
+        memset(apd, 0, (size_t)nla * SA_MAX_MODES * SA_GMAX * sizeof(double));
+        for (int l = 0; l < nl; l++) {
+            int aJ = cagg[cols[l]], jj = cols[l] - afirst[aJ];
+            for (int c = 0; c < g; c++) apd[((size_t)aloc[aJ] * SA_MAX_MODES + jj) * SA_GMAX + c] = acc[(size_t)l * SA_GMAX + c];
+        }
+        /* runs of rows with one P pattern: P_i^T (A P)_i block by block */
+        for (int c0 = 0; c0 < g;) {
+            int i = i0 + c0, c1 = c0 + 1;
+            long pl = P->rp[i + 1] - P->rp[i];
+            while (c1 < g && P->rp[i0 + c1 + 1] - P->rp[i0 + c1] == pl &&
+                   memcmp(P->ci + P->rp[i0 + c1], P->ci + P->rp[i], (size_t)pl * sizeof(int)) == 0) c1++;
+            int h = c1 - c0, nka = 0;
+            for (long q = 0; q < pl; q++) {
+                int aK = cagg[P->ci[P->rp[i] + q]];
+                if (kmark[aK] != i) { kmark[aK] = i; kloc[aK] = nka; klist[nka++] = aK; }
+            }
+            double *pd2 = realloc(pd, (size_t)(nka > 0 ? nka : 1) * SA_MAX_MODES * SA_GMAX * sizeof(double));
+            if (!pd2) goto nomem;
+            pd = pd2;
+            memset(pd, 0, (size_t)nka * SA_MAX_MODES * SA_GMAX * sizeof(double));
+            for (long q = 0; q < pl; q++) {
+                int K = P->ci[P->rp[i] + q], aK = cagg[K];
+                for (int c = 0; c < h; c++)
+                    pd[((size_t)kloc[aK] * SA_MAX_MODES + K - afirst[aK]) * SA_GMAX + c] = P->v[P->rp[i0 + c0 + c] + q];
+            }
+            for (int ka = 0; ka < nka; ka++) {
+                int aK = klist[ka], rK = rank[aK];
+                const double *pk = pd + (size_t)ka * SA_MAX_MODES * SA_GMAX;
+                for (int la = 0; la < nla; la++) {
+                    int aJ = alist[la], rJ = rank[aJ];
+                    double *blk = gblocks_get(&t, na, aK, aJ, rank);
+                    if (!blk) goto nomem;
+                    const double *pj = apd + (size_t)la * SA_MAX_MODES * SA_GMAX + c0;
+                    if (h == 3 && rK == 6 && rJ == 6) blk_add(blk, pk, pj, 6, 6, 3);   /* a node's rows, full rank */
+                    else if (h == 3) blk_add(blk, pk, pj, rK, rJ, 3);
+                    else blk_add(blk, pk, pj, rK, rJ, h);
+                }
+            }
+            c0 = c1;
+        }
+        i0 += g;
+    }
+    /* blocks by block row, each row's by aJ (sorted columns), into CSR */
+    bptr = calloc((size_t)na + 1, sizeof(long));
+    border = malloc((size_t)(t.nb > 0 ? t.nb : 1) * sizeof(long));
+    if (!bptr || !border) goto nomem;
+    for (long b = 0; b < t.nb; b++) bptr[t.bk[b] + 1]++;
+    for (int a = 0; a < na; a++) bptr[a + 1] += bptr[a];
+    {
+        long *next = malloc((size_t)a1 * sizeof(long));
+        if (!next) goto nomem;
+        memcpy(next, bptr, (size_t)na * sizeof(long));
+        for (long b = 0; b < t.nb; b++) border[next[t.bk[b]]++] = b;
+        free(next);
+    }
+    long nnz = 0;
+    for (int a = 0; a < na; a++) {
+        long *bl = border + bptr[a];
+        int len = (int)(bptr[a + 1] - bptr[a]), w = 0;
+        for (int x = 1; x < len; x++) {   /* insertion sort by aJ (about 100 blocks a row) */
+            long v = bl[x];
+            int y = x;
+            while (y > 0 && t.bj[bl[y - 1]] > t.bj[v]) { bl[y] = bl[y - 1]; y--; }
+            bl[y] = v;
+        }
+        for (int x = 0; x < len; x++) w += rank[t.bj[bl[x]]];
+        nnz += (long)w * rank[a];
+    }
+    if ((rc = csr_alloc(C, nc, nc, nnz)) != CM_OK) goto out;
+    long p = 0;
+    for (int a = 0; a < na; a++)
+        for (int kk = 0; kk < rank[a]; kk++) {
+            int K = afirst[a] + kk;
+            for (long x = bptr[a]; x < bptr[a + 1]; x++) {
+                long b = border[x];
+                int aJ = t.bj[b], rJ = rank[aJ];
+                const double *blk = t.pool + t.boff[b] + (long)kk * rJ;
+                for (int jj = 0; jj < rJ; jj++) { C->ci[p] = afirst[aJ] + jj; C->v[p] = blk[jj]; p++; }
+            }
+            C->rp[K + 1] = p;
+        }
+    goto out;
+nomem:
+    rc = cm_error_set_at(__FILE__, __LINE__, CM_ERR_NOMEM, "saamg: out of memory in the Galerkin product (%d rows)", n);
+    csr_free(C);
+out:
+    gblocks_free(&t);
+    free(ag); free(bg); free(mark); free(loc); free(cols); free(acc); free(afirst); free(rank);
+    free(amark); free(aloc); free(alist); free(kmark); free(kloc); free(klist);
+    free(border); free(bptr); free(apd); free(pd);
+    return rc;
 }
 
 static long csr_bytes(const csr *a)
@@ -844,7 +1071,7 @@ static int coarsen(cm_saamg *a, int l, const nodes *g, const double *B, int nm, 
     level *L = &a->L[l], *C = &a->L[l + 1];
     int *agg = malloc((size_t)(g->nn > 0 ? g->nn : 1) * sizeof(int)), na = 0, nc = 0, *cnode = NULL;
     if (!agg) CM_FAIL(CM_ERR_NOMEM, "saamg: out of memory");
-    csr Pt = {0}, AP = {0}, PT = {0};
+    csr Pt = {0};
     int rc = aggregate(&L->A, g, a->o.theta, agg, &na);
     if (rc == CM_OK) rc = tentative(g, agg, na, B, nm, &Pt, Bc, &cnode, &nc);
     /* the aggregates' centroids: the coarse nodes' coordinates (the next level's lines) */
@@ -889,11 +1116,8 @@ static int coarsen(cm_saamg *a, int l, const nodes *g, const double *B, int nm, 
         free(mark); free(pv);
     }
     csr_free(&Pt);
-    /* Galerkin A_c = P^T (A P) */
-    if (rc == CM_OK) rc = spgemm(&L->A, &L->P, &AP);
-    if (rc == CM_OK) rc = transpose(&L->P, &PT);
-    if (rc == CM_OK) rc = spgemm(&PT, &AP, &C->A);
-    csr_free(&AP); csr_free(&PT);
+    /* Galerkin A_c = P^T A P, fused (galerkin above) */
+    if (rc == CM_OK) rc = galerkin(&L->A, &L->P, cnode, na, &C->A);
     if (rc == CM_OK) rc = nodes_build(gc, nc, cnode, na);
     if (rc == CM_OK) { gc->x = cx; gc->hx = chx; cx = NULL; chx = NULL; }
     free(cx); free(chx);

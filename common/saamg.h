@@ -36,7 +36,10 @@
  *     is dependent and dropped), coarse near-null space = R; prolongator smoothed once,
  *     P = (I - omega D^-1 A) P_tent, omega = 4 / (3 rho), rho = 1.05 x a 10-step power
  *     estimate of the spectral radius of D^-1 A (Vanek et al.'s choice); Galerkin
- *     A_c = P^T A P. The sparse products work on row groups (consecutive rows with one
+ *     A_c = P^T A P in one pass over the fine rows (A P and P^T are never stored: each
+ *     row group's rows of A P are added into A_c's dense aggregate-by-aggregate blocks;
+ *     at 40^3 hexahedra the two stored products were 0.23 GB of a 0.93 GB peak). The
+ *     sparse products work on row groups (consecutive rows with one
  *     pattern: a node's, an aggregate's unknowns, found by comparing the patterns) and
  *     column blocks (a row group of the right factor), sized by a symbolic pass. Coarsening stops at coarse_max unknowns, max_levels, or when a level
  *     shrinks by less than a factor 1.5 (the coarsest is then that level).

@@ -549,6 +549,60 @@ out:
     return rc;
 }
 
+/* The free local dofs of zone z: ed[i] its equation (-1 prescribed), ord[0 .. no) the free
+ * ones by ascending equation (insertion sort); returns no. */
+static int zone_eqs(const ms_model *m, const work *w, const int *cn, int z, int *ed, int *ord)
+{
+    int ne = m->ndof_e, no = 0;
+    for (int a = 0; a < m->npz; a++)
+        for (int k = 0; k < m->dim; k++) ed[a * m->dim + k] = w->eq[cn[z * m->npz + a] * m->dim + k];
+    for (int i = 0; i < ne; i++) {
+        if (ed[i] < 0) continue;
+        int t = no++;
+        while (t > 0 && ed[ord[t - 1]] > ed[i]) { ord[t] = ord[t - 1]; t--; }
+        ord[t] = i;
+    }
+    return no;
+}
+
+/* Element slots are kept (w->slots: one int per element matrix entry) up to this many
+ * bytes; beyond it the assembly finds each zone's entries by the same merge as it goes
+ * (merge_add). At 40^3 hexahedra the slots were 147 MB of the 930 MB peak (and the first
+ * touch of fresh pages is most of what memory costs here: common/hugepage.h). 2-D meshes
+ * up to 16384 zones (the coupled scenes: 1e4, 2.6 MB) keep their slots; 3-D ones beyond
+ * 1820 hexahedra (tests/mechsim/test_ms_amg.c: 13 x 12 x 13) merge. */
+#define SLOT_CAP_BYTES (4L << 20)
+
+/* Av[(ed[i], ed[j])] += Kz[i * ne + j] for the free local dofs: each column's rows are
+ * sorted, so one merge of the zone's sorted free equations with the column finds all its
+ * entries (build_matrix's slot search, without storing the slots). */
+static void merge_add(const int *cp, const int *ri, int ne, const int *ed, const int *ord, int no,
+                      const double *Kz, double *Av)
+{
+    int off[MS_MAX_EDOF], prev = -1;   /* the last merged column's entries, from its start (-1: none) */
+    for (int j = 0; j < ne; j++) {
+        if (ed[j] < 0) continue;
+        int k0 = cp[ed[j]], ke = cp[ed[j] + 1], t = 0;
+        /* a node's columns have one row pattern (build_pattern): the last column's offsets
+         * serve when they check out here (equal length, every row where it should be) */
+        if (prev >= 0 && ke - k0 == cp[prev + 1] - cp[prev])
+            for (; t < no; t++) {
+                int o = off[t];
+                if (o >= 0 ? ri[k0 + o] != ed[ord[t]] : 1) break;
+            }
+        if (t < no) {
+            int k = k0;
+            for (t = 0; t < no; t++) {
+                int i = ord[t];
+                while (k < ke && ri[k] < ed[i]) k++;
+                off[t] = k < ke && ri[k] == ed[i] ? k - k0 : -1;
+            }
+        }
+        prev = ed[j];
+        for (t = 0; t < no; t++) if (off[t] >= 0) Av[k0 + off[t]] += Kz[ord[t] * ne + j];
+    }
+}
+
 static int build_matrix(ms_model *m, work *w)
 {
     int ne = m->ndof_e;
@@ -557,6 +611,10 @@ static int build_matrix(ms_model *m, work *w)
     int ed[MS_MAX_EDOF];
     CM_TRY(build_pattern(m, w, &w->A));
     cm_hugepage_advise(cm_sparse_values(w->A), sizeof(double) * (size_t)cm_sparse_nnz(w->A));
+    /* the solver is created at the first factorisation, once the matrix holds values:
+     * UMFPACK's symbolic analysis looks at them (with zeros it picked a pivot order that
+     * left 1e-3 residuals at 1e4 zones) */
+    if (cap * (long)sizeof(int) > SLOT_CAP_BYTES) return CM_OK;   /* merge_add at assembly */
     w->slots = cm_hugepage_advise(malloc(sizeof(int) * (size_t)cap), sizeof(int) * (size_t)cap);
     if (!w->slots) CM_FAIL(CM_ERR_NOMEM, "out of memory");
     /* each column's rows are sorted: one merge of the zone's sorted free equations with the
@@ -565,15 +623,7 @@ static int build_matrix(ms_model *m, work *w)
     const int *cp = cm_sparse_colptr(w->A), *ri = cm_sparse_rowind(w->A);
     int ord[MS_MAX_EDOF];
     for (int z = 0; z < m->nz; z++) {
-        for (int a = 0; a < m->npz; a++)
-            for (int k = 0; k < m->dim; k++) ed[a * m->dim + k] = w->eq[cn[z * m->npz + a] * m->dim + k];
-        int no = 0;
-        for (int i = 0; i < ne; i++) {       /* free local dofs by equation (insertion sort) */
-            if (ed[i] < 0) continue;
-            int t = no++;
-            while (t > 0 && ed[ord[t - 1]] > ed[i]) { ord[t] = ord[t - 1]; t--; }
-            ord[t] = i;
-        }
+        int no = zone_eqs(m, w, cn, z, ed, ord);
         int *s = w->slots + (size_t)z * ne * ne;
         for (int i = 0; i < ne * ne; i++) s[i] = -1;
         for (int j = 0; j < ne; j++) {
@@ -586,9 +636,6 @@ static int build_matrix(ms_model *m, work *w)
             }
         }
     }
-    /* the solver is created at the first factorisation, once the matrix holds values:
-     * UMFPACK's symbolic analysis looks at them (with zeros it picked a pivot order that
-     * left 1e-3 residuals at 1e4 zones) */
     return CM_OK;
 }
 
@@ -840,8 +887,13 @@ static int assemble(ms_model *m, work *w, const double *u, double lam, double la
             if (zone_el && cls >= 0) ke_put(w->g, cls, m->K[z], m->G[z], Ke);
             Kz = Ke;
         }
-        const int *s = w->slots + (size_t)z * ne * ne;
-        for (int i = 0; i < ne * ne; i++) if (s[i] >= 0) Av[s[i]] += Kz[i];
+        if (w->slots) {
+            const int *s = w->slots + (size_t)z * ne * ne;
+            for (int i = 0; i < ne * ne; i++) if (s[i] >= 0) Av[s[i]] += Kz[i];
+        } else {
+            int ed[MS_MAX_EDOF], ord[MS_MAX_EDOF], no = zone_eqs(m, w, cn, z, ed, ord);
+            merge_add(cm_sparse_colptr(w->A), cm_sparse_rowind(w->A), ne, ed, ord, no, Kz, Av);
+        }
     }
     return CM_OK;
 }
