@@ -340,6 +340,17 @@ static double *gblocks_get(gblocks *t, int na, int aK, int aJ, const int *rank)
  * inlined with constant shapes for the common ones. */
 static inline void blk_add(double *blk, const double *pk, const double *pj, int rK, int rJ, int h)
 {
+    if (h == 3) {   /* written out, as ap_run */
+        for (int kk = 0; kk < rK; kk++) {
+            double p0 = pk[kk * SA_GMAX], p1 = pk[kk * SA_GMAX + 1], p2 = pk[kk * SA_GMAX + 2];
+            double *bk = blk + kk * rJ;
+            for (int jj = 0; jj < rJ; jj++) {
+                const double *q = pj + jj * SA_GMAX;
+                bk[jj] += p0 * q[0] + p1 * q[1] + p2 * q[2];
+            }
+        }
+        return;
+    }
     for (int kk = 0; kk < rK; kk++)
         for (int jj = 0; jj < rJ; jj++) {
             double s = 0.0;
@@ -348,23 +359,50 @@ static inline void blk_add(double *blk, const double *pk, const double *pj, int 
         }
 }
 
+/* dst[o][c] += sum_t a[c][t] pv[t * pstr + o] for o < len (a run of one aggregate's
+ * columns in P's rows r .. r + d - 1, stride pstr between the rows); inlined with constant
+ * shapes for the common one (a node's 3 rows, 6 modes). */
+static inline void ap_run(double *dst, double a[SA_GMAX][SA_GMAX], const double *pv, long pstr, int len, int g, int d)
+{
+    if (g == 3 && d == 3) {   /* written out: the compiler left the constant loops rolled */
+        const double a00 = a[0][0], a01 = a[0][1], a02 = a[0][2], a10 = a[1][0], a11 = a[1][1], a12 = a[1][2];
+        const double a20 = a[2][0], a21 = a[2][1], a22 = a[2][2];
+        for (int o = 0; o < len; o++) {
+            double b0 = pv[o], b1 = pv[pstr + o], b2 = pv[2 * pstr + o];
+            double *q = dst + o * SA_GMAX;
+            q[0] += a00 * b0 + a01 * b1 + a02 * b2;
+            q[1] += a10 * b0 + a11 * b1 + a12 * b2;
+            q[2] += a20 * b0 + a21 * b1 + a22 * b2;
+        }
+        return;
+    }
+    for (int o = 0; o < len; o++) {
+        double bv[SA_GMAX];
+        for (int t = 0; t < d; t++) bv[t] = pv[t * pstr + o];
+        for (int c = 0; c < g; c++) {
+            double sum = 0.0;
+            for (int t = 0; t < d; t++) sum += a[c][t] * bv[t];
+            dst[o * SA_GMAX + c] += sum;
+        }
+    }
+}
+
 static int galerkin(const csr *A, const csr *P, const int *cagg, int na, csr *C)
 {
     int n = A->n, nc = P->m, rc = CM_OK;
-    int *ag = NULL, *bg = NULL, *mark = NULL, *loc = NULL, *cols = NULL, *afirst = NULL, *rank = NULL;
+    int *ag = NULL, *bg = NULL, *afirst = NULL, *rank = NULL, apcap = 64;
     int *amark = NULL, *aloc = NULL, *alist = NULL, *kmark = NULL, *kloc = NULL, *klist = NULL;
     long *border = NULL, *bptr = NULL;
-    double *acc = NULL, *apd = NULL, *pd = NULL;
+    double *apd = NULL, *pd = NULL;
     gblocks t;
     memset(&t, 0, sizeof t);
     memset(C, 0, sizeof *C);
-    int m1 = nc > 0 ? nc : 1, a1 = na > 0 ? na : 1;
-    mark = malloc((size_t)m1 * sizeof(int)); loc = malloc((size_t)m1 * sizeof(int)); cols = malloc((size_t)m1 * sizeof(int));
-    acc = malloc((size_t)m1 * SA_GMAX * sizeof(double));
+    int a1 = na > 0 ? na : 1;
+    apd = malloc((size_t)apcap * SA_MAX_MODES * SA_GMAX * sizeof(double));
     afirst = malloc((size_t)a1 * sizeof(int)); rank = calloc((size_t)a1, sizeof(int));
     amark = malloc((size_t)a1 * sizeof(int)); aloc = malloc((size_t)a1 * sizeof(int)); alist = malloc((size_t)a1 * sizeof(int));
     kmark = malloc((size_t)a1 * sizeof(int)); kloc = malloc((size_t)a1 * sizeof(int)); klist = malloc((size_t)a1 * sizeof(int));
-    if (!mark || !loc || !cols || !acc || !afirst || !rank || !amark || !aloc || !alist || !kmark || !kloc || !klist) goto nomem;
+    if (!apd || !afirst || !rank || !amark || !aloc || !alist || !kmark || !kloc || !klist) goto nomem;
     if ((rc = row_groups(A, &ag)) != CM_OK || (rc = row_groups(P, &bg)) != CM_OK) goto out;
     for (int a = 0; a < na; a++) { afirst[a] = -1; amark[a] = kmark[a] = -1; }
     for (int K = 0; K < nc; K++) {
@@ -376,7 +414,6 @@ static int galerkin(const csr *A, const csr *P, const int *cagg, int na, csr *C)
         }
         rank[a]++;
     }
-    for (int j = 0; j < nc; j++) mark[j] = -1;
     long hs = 1024;
     while (hs < 4L * na) hs <<= 1;
     t.hs = 0;
@@ -384,34 +421,42 @@ static int galerkin(const csr *A, const csr *P, const int *cagg, int na, csr *C)
     for (int i0 = 0; i0 < n;) {
         int g = 1;
         while (i0 + g < n && ag[i0 + g] == i0) g++;
-        /* rows i0 .. i0 + g of A P (as spgemm's numeric pass) */
+        /* rows i0 .. i0 + g of A P straight into dense per-aggregate columns,
+         * apd[(la * SA_MAX_MODES + jj) * SA_GMAX + c], by column blocks of A that are row
+         * groups of P (as spgemm) and runs of P's columns that are consecutive unknowns of
+         * one aggregate (tentative's numbering: the index work once a run) */
         long ks = A->rp[i0], ke = A->rp[i0 + 1];
-        int nl = 0;
+        int nla = 0;
         for (long k = ks; k < ke;) {
             int r = A->ci[k], d = col_block(A, k, ke, bg, P->n, r);
             double a[SA_GMAX][SA_GMAX];
             for (int c = 0; c < g; c++)
                 for (int q = 0; q < d; q++) a[c][q] = A->v[A->rp[i0 + c] + (k - ks) + q];
-            switch (g * 8 + d) {
-            case 3 * 8 + 3: nl = block_row(P, r, a, 3, 3, i0, mark, loc, cols, acc, nl); break;
-            case 6 * 8 + 6: nl = block_row(P, r, a, 6, 6, i0, mark, loc, cols, acc, nl); break;
-            default: nl = block_row(P, r, a, g, d, i0, mark, loc, cols, acc, nl); break;
+            long qb = P->rp[r], ql = P->rp[r + 1] - qb;
+            const int *pc = P->ci + qb;
+            for (long q = 0; q < ql;) {
+                int K = pc[q], aJ = cagg[K];
+                if (amark[aJ] != i0) {
+                    if (nla == apcap) {
+                        int nc2 = 2 * apcap;
+                        double *ap2 = realloc(apd, (size_t)nc2 * SA_MAX_MODES * SA_GMAX * sizeof(double));
+                        if (!ap2) goto nomem;
+                        apd = ap2; apcap = nc2;
+                    }
+                    amark[aJ] = i0; aloc[aJ] = nla; alist[nla] = aJ;
+                    memset(apd + (size_t)nla * SA_MAX_MODES * SA_GMAX, 0, SA_MAX_MODES * SA_GMAX * sizeof(double));
+                    nla++;
+                }
+                long q1 = q + 1;
+                while (q1 < ql && pc[q1] == pc[q1 - 1] + 1 && cagg[pc[q1]] == aJ) q1++;
+                double *dst = apd + ((size_t)aloc[aJ] * SA_MAX_MODES + (K - afirst[aJ])) * SA_GMAX;
+                const double *pv = P->v + qb + q;
+                long pstr = P->rp[r + 1] - P->rp[r];   /* the group's rows: one pattern, one length */
+                if (g == 3 && d == 3 && q1 - q == 6) ap_run(dst, a, pv, pstr, 6, 3, 3);
+                else ap_run(dst, a, pv, pstr, (int)(q1 - q), g, d);
+                q = q1;
             }
             k += d;
-        }
-        /* the columns by aggregate: apd[(la * SA_MAX_MODES + jj) * SA_GMAX + c] */
-        int nla = 0;
-        for (int l = 0; l < nl; l++) {
-            int aJ = cagg[cols[l]];
-            if (amark[aJ] != i0) { amark[aJ] = i0; aloc[aJ] = nla; alist[nla++] = aJ; }
-        }
-        double *ap2 = realloc(apd, (size_t)(nla > 0 ? nla : 1) * SA_MAX_MODES * SA_GMAX * sizeof(double));
-        if (!ap2) goto nomem;
-        apd = ap2;
-        memset(apd, 0, (size_t)nla * SA_MAX_MODES * SA_GMAX * sizeof(double));
-        for (int l = 0; l < nl; l++) {
-            int aJ = cagg[cols[l]], jj = cols[l] - afirst[aJ];
-            for (int c = 0; c < g; c++) apd[((size_t)aloc[aJ] * SA_MAX_MODES + jj) * SA_GMAX + c] = acc[(size_t)l * SA_GMAX + c];
         }
         /* runs of rows with one P pattern: P_i^T (A P)_i block by block */
         for (int c0 = 0; c0 < g;) {
@@ -495,7 +540,7 @@ nomem:
     csr_free(C);
 out:
     gblocks_free(&t);
-    free(ag); free(bg); free(mark); free(loc); free(cols); free(acc); free(afirst); free(rank);
+    free(ag); free(bg); free(afirst); free(rank);
     free(amark); free(aloc); free(alist); free(kmark); free(kloc); free(klist);
     free(border); free(bptr); free(apd); free(pd);
     return rc;
