@@ -177,6 +177,13 @@ static inline int block_row(const csr *B, int r, double a[SA_GMAX][SA_GMAX], int
     return nl;
 }
 
+/* a[c][t] = A's entry at offset off + t of row i0 + c (a g x d block of a row group). */
+static inline void gather_block(const csr *A, int i0, int g, long off, int d, double a[SA_GMAX][SA_GMAX])
+{
+    for (int c = 0; c < g; c++)
+        for (int t = 0; t < d; t++) a[c][t] = A->v[A->rp[i0 + c] + off + t];
+}
+
 /* C = A B (Gustavson), by row groups of A and column blocks that are row groups of B: the
  * index work (pattern walk, marks) is done once per group and block, the arithmetic is a
  * small dense block product (g x d by d x 1 per entry of B's pattern). A symbolic pass
@@ -228,8 +235,7 @@ static int spgemm(const csr *A, const csr *B, csr *C)
         for (long k = ks; k < ke;) {
             int r = A->ci[k], d = col_block(A, k, ke, bg, B->n, r);
             double a[SA_GMAX][SA_GMAX];
-            for (int c = 0; c < g; c++)
-                for (int t = 0; t < d; t++) a[c][t] = A->v[A->rp[i0 + c] + (k - ks) + t];
+            gather_block(A, i0, g, k - ks, d, a);
             switch (g * 8 + d) {   /* the common shapes with constant bounds (unrolled) */
             case 3 * 8 + 3: nl = block_row(B, r, a, 3, 3, i0, mark, loc, cols, acc, nl); break;
             case 6 * 8 + 3: nl = block_row(B, r, a, 6, 3, i0, mark, loc, cols, acc, nl); break;
@@ -430,8 +436,7 @@ static int galerkin(const csr *A, const csr *P, const int *cagg, int na, csr *C)
         for (long k = ks; k < ke;) {
             int r = A->ci[k], d = col_block(A, k, ke, bg, P->n, r);
             double a[SA_GMAX][SA_GMAX];
-            for (int c = 0; c < g; c++)
-                for (int q = 0; q < d; q++) a[c][q] = A->v[A->rp[i0 + c] + (k - ks) + q];
+            gather_block(A, i0, g, k - ks, d, a);
             long qb = P->rp[r], ql = P->rp[r + 1] - qb;
             const int *pc = P->ci + qb;
             for (long q = 0; q < ql;) {

@@ -206,7 +206,8 @@ echo "== mechsim: 3D elastic oedometer (mechsim bench --ny: n^3 zones of 1 m, ro
 echo "   direct = UMFPACK (umfpack_dl), amg = CG + smoothed-aggregation AMG with the rigid-body modes"
 echo "   targets: 40^3 in <= 3 s, 1e6 unknowns in <= 60 s, error <= 1e-6 of the closed form, growth exponent"
 echo "   <= 1.2 from 1e4 to 1e6 unknowns; before (issue 13's table): 16^3 2.5 s / 343 MB, 22^3 12.2 s / 1.0 GB,"
-echo "   27000 hexahedra failed after 220-347 s (UMFPACK status -1, reported as a collapse)"
+echo "   27000 hexahedra failed after 220-347 s (UMFPACK status -1, reported as a collapse); amg memory before"
+echo "   the fused Galerkin product and the slot-free assembly (session 8): 40^3 930 MB, 68^3 4.5 GB (docs/scaling.md 3)"
 echo "   load average at the start: $(cut -d' ' -f1-3 /proc/loadavg) (2 cores; cpu_s = user + system)"
 printf "   %6s %8s %9s %8s %8s %8s %9s %7s %9s\n" n^3 unknowns solver wall_s cpu_s rss_MB B/unknown newton error
 : > "$TMP/m3a"

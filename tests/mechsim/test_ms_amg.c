@@ -46,42 +46,34 @@ static double oedometer_error(const ms_model *m, double p)
     return err;
 }
 
-TEST(ms_amg_oedometer_3d_closed_form)
+/* The oedometer of nx x ny x nz zones through the AMG on a traction top (every top node its
+ * own dofs) and on a rigid platen (one shared dof: the AMG's pseudo-node), against the
+ * closed form within 1e-6 of the settlement. */
+static void oedometer_3d_both_tops(int nx, int ny, int nz)
 {
-    /* traction top (every top node its own dofs) and a rigid platen (one shared dof: the
-     * AMG's pseudo-node) */
     const char *tops[2] = {"traction", "platen"};
     for (int t = 0; t < 2; t++) {
-        ms_model *m = oedometer_3d(7, 6, 9, "amg", tops[t], 1e6, "");
+        ms_model *m = oedometer_3d(nx, ny, nz, "amg", tops[t], 1e6, "");
         CHECK_INT(m->linear_solver, CM_LS_SAAMG);
         ms_solve_info si;
         CHECK_MSG(ms_model_solve(m, 0, 0, &si) == CM_OK, "%s", cm_error_msg());
         double err = oedometer_error(m, 1e6);
         t_info("%s top: %d Newton iterations, ratio %.2g, max error / settlement %.2g", tops[t], si.newton, si.ratio, err);
-        /* the CG tolerance (1e-10 relative residual) times the conditioning of 500 zones */
         CHECK(err < 1e-6);
         ms_model_free(m);
     }
 }
+
+/* the CG tolerance (1e-10 relative residual) times the conditioning of 500 zones bounds
+ * the error well below 1e-6 */
+TEST(ms_amg_oedometer_3d_closed_form) { oedometer_3d_both_tops(7, 6, 9); }
 
 /* 13 x 12 x 13 = 2028 hexahedra: past solve.c's SLOT_CAP_BYTES, the assembly finds each
  * zone's matrix entries by merging as it goes (no element slots), on a traction top and on
  * a platen's shared dof (a column with every top node's rows). The closed form holds for
  * any zone shape; the tolerance is the 500-zone test's (the 1e-10 CG tolerance times the
  * conditioning: 6e-11 measured at 20^3 on the platen). */
-TEST(ms_amg_oedometer_3d_merged_assembly_closed_form)
-{
-    const char *tops[2] = {"traction", "platen"};
-    for (int t = 0; t < 2; t++) {
-        ms_model *m = oedometer_3d(13, 12, 13, "amg", tops[t], 1e6, "");
-        ms_solve_info si;
-        CHECK_MSG(ms_model_solve(m, 0, 0, &si) == CM_OK, "%s", cm_error_msg());
-        double err = oedometer_error(m, 1e6);
-        t_info("%s top: %d Newton iterations, ratio %.2g, max error / settlement %.2g", tops[t], si.newton, si.ratio, err);
-        CHECK(err < 1e-6);
-        ms_model_free(m);
-    }
-}
+TEST(ms_amg_oedometer_3d_merged_assembly_closed_form) { oedometer_3d_both_tops(13, 12, 13); }
 
 /* Thin, flat zones (100 x 100 m in plan over 8 m: 16.7 x 16.7 x 0.67 m, aspect 25, as the
  * 2 m layers under 50 m cells of cases/field-3d-coarse.ini): the AMG's line smoother
