@@ -56,29 +56,56 @@ static void put(cm_json *j, const char *fmt, ...)
     }
 }
 
+/* n bytes appended as they are (the buffer stays NUL-terminated): the writer's common case,
+ * without a format to parse (a summary's keys and numbers: vsnprintf per character cost a
+ * mechsim summary ~1.5M instructions, callgrind) */
+static void put_raw(cm_json *j, const char *s, size_t n)
+{
+    if (j->failed) return;
+    if (j->len + n + 1 > j->cap) {
+        size_t cap = 2 * j->cap + n + 1;
+        char *nb = realloc(j->buf, cap);
+        if (!nb) { j->failed = 1; return; }
+        j->buf = nb;
+        j->cap = cap;
+    }
+    memcpy(j->buf + j->len, s, n);
+    j->len += n;
+    j->buf[j->len] = '\0';
+}
+
 static void put_string(cm_json *j, const char *s)
 {
-    put(j, "\"");
-    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+    put_raw(j, "\"", 1);
+    const unsigned char *run = (const unsigned char *)s, *p = run;
+    for (; *p; p++) {
+        if (*p != '"' && *p != '\\' && *p >= 0x20) continue;
+        put_raw(j, (const char *)run, (size_t)(p - run)); /* the plain characters before it */
         if (*p == '"' || *p == '\\') put(j, "\\%c", *p);
-        else if (*p == '\n') put(j, "\\n");
-        else if (*p < 0x20) put(j, "\\u%04x", *p);
-        else put(j, "%c", *p);
+        else if (*p == '\n') put_raw(j, "\\n", 2);
+        else put(j, "\\u%04x", *p);
+        run = p + 1;
     }
-    put(j, "\"");
+    put_raw(j, (const char *)run, (size_t)(p - run));
+    put_raw(j, "\"", 1);
 }
 
 static void member(cm_json *j, const char *key)
 {
-    if (j->depth > 0 && j->count[j->depth - 1]++ > 0) put(j, ",");
-    if (j->depth > 0) put(j, "\n%*s", 2 * j->depth, "");
-    if (key) { put_string(j, key); put(j, ": "); }
+    if (j->depth > 0 && j->count[j->depth - 1]++ > 0) put_raw(j, ",", 1);
+    if (j->depth > 0) {
+        static const char pad[] = "\n                                                                ";
+        size_t w = 2 * (size_t)j->depth;
+        if (w + 1 < sizeof pad) put_raw(j, pad, w + 1);
+        else put(j, "\n%*s", (int)w, "");
+    }
+    if (key) { put_string(j, key); put_raw(j, ": ", 2); }
 }
 
 static void open_(cm_json *j, const char *key, const char *br)
 {
     member(j, key);
-    put(j, "%s", br);
+    put_raw(j, br, strlen(br));
     if (j->depth < JSON_DEPTH) j->count[j->depth] = 0;
     j->depth++;
 }
@@ -88,7 +115,7 @@ static void close_(cm_json *j, const char *br)
     j->depth--;
     if (j->depth < 0) { j->failed = 2; j->depth = 0; return; }
     if (j->count[j->depth] > 0) put(j, "\n%*s", 2 * j->depth, "");
-    put(j, "%s", br);
+    put_raw(j, br, strlen(br));
 }
 
 void cm_json_begin_object(cm_json *j, const char *key) { open_(j, key, "{"); }
@@ -102,20 +129,27 @@ void cm_json_end_array(cm_json *j) { close_(j, "]"); }
 void cm_json_num(cm_json *j, const char *key, double v)
 {
     member(j, key);
-    if (!isfinite(v)) { put(j, "null"); return; }
+    if (!isfinite(v)) { put_raw(j, "null", 4); return; }
     /* "-0" would read back as the integer 0: a negative zero keeps its sign as a real */
-    if (v == 0 && signbit(v)) { put(j, "-0.0"); return; }
+    if (v == 0 && signbit(v)) { put_raw(j, "-0.0", 4); return; }
     char b[40];
-    for (int digits = 15; digits <= 17; digits++) {
-        snprintf(b, sizeof b, "%.*g", digits, v);
-        if (strtod(b, NULL) == v) break;
+    int n;
+    if (v == floor(v) && fabs(v) < 1e15) {
+        /* a whole number below 10^15 is exact in binary64 and in 15 digits: what %.15g
+         * prints for it, without the round trip's search */
+        n = snprintf(b, sizeof b, "%.0f", v);
+    } else {
+        for (int digits = 15; digits <= 17; digits++) {
+            n = snprintf(b, sizeof b, "%.*g", digits, v);
+            if (strtod(b, NULL) == v) break;
+        }
     }
-    put(j, "%s", b);
+    put_raw(j, b, n > 0 ? (size_t)n : 0);
 }
 
 void cm_json_int(cm_json *j, const char *key, long v) { member(j, key); put(j, "%ld", v); }
-void cm_json_bool(cm_json *j, const char *key, int v) { member(j, key); put(j, v ? "true" : "false"); }
-void cm_json_null(cm_json *j, const char *key) { member(j, key); put(j, "null"); }
+void cm_json_bool(cm_json *j, const char *key, int v) { member(j, key); put_raw(j, v ? "true" : "false", v ? 4 : 5); }
+void cm_json_null(cm_json *j, const char *key) { member(j, key); put_raw(j, "null", 4); }
 void cm_json_str(cm_json *j, const char *key, const char *v) { member(j, key); put_string(j, v ? v : ""); }
 
 const char *cm_json_text(const cm_json *j) { return j->buf; }

@@ -16,7 +16,13 @@
  *             keep_exchange = all | last (all; last keeps each step's accepted iteration only)
  *             keep_iterations = accepted | all (accepted: a step's candidate iterations share one
  *             folder, overwritten, the accepted one kept as step_N/iter_K; all: one folder each)
- *             mech_results = outputs | every_step (outputs): the accepted iteration's mechanics
+ *             checkpoint_steps (0), checkpoint_interval_s (10): every accepted step is committed
+             atomically (rename: a killed process loses nothing); a step is also a durable
+             checkpoint (fsynced with the files it names, linked as checkpoint.json, its state
+             kept until the next one) every checkpoint_steps steps (0: off), once
+             checkpoint_interval_s of wall time passed since the last, at the last step and at
+             the end of a session (coupler/cp_rundir.h; 1 step or 0 s: every step)
+             mech_results = outputs | every_step (outputs): the accepted iteration's mechanics
  *             fields (step_N/iter_K/mech_results.h5, the mechanics of `exchange xdmf RUN`) in
  *             the steps that reach a time of [output] times_s | times_d and in the last step,
  *             or in every step
@@ -78,6 +84,8 @@ typedef struct {
                                     * whole flow solve; iterative and jacobian schemes only */
     int keep_last;
     int keep_iter_all;             /* keep_iterations = all (1) | accepted (0; coupler/cp_iterfiles.h) */
+    long ckpt_steps;               /* checkpoint_steps: a durable checkpoint every N accepted steps (0: by wall only) */
+    double ckpt_wall_s;            /* checkpoint_interval_s: ... or once this much wall time passed since the last */
     int mech_results_every;        /* mech_results = every_step (1) | outputs (0) */
     int n_out;                     /* [output] times_s | times_d (s), increasing */
     double out_times[CP_MAX_OUT];

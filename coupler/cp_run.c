@@ -101,12 +101,14 @@ static void say(const cp_ctx *x, const char *fmt, ...)
 
 /* ---------------------------------------------------------------- progress.json */
 
-/* The commit: progress.json with the session's wall time so far. */
-static int progress_write(cp_ctx *x)
+/* The commit: progress.json with the session's wall time so far; checkpoint: durable, with
+ * the files it names (coupler/cp_rundir.h). */
+static int progress_write_ckpt(cp_ctx *x, int checkpoint)
 {
     x->pg.w_total = x->w_total_at_start + (cm_wall_s() - x->t_session0);
-    return cp_rundir_progress_write(x->rd, &x->pg);
+    return cp_rundir_commit(x->rd, &x->pg, checkpoint);
 }
+static int progress_write(cp_ctx *x) { return progress_write_ckpt(x, 1); }
 
 /* Resume: what progress.json says must be self-consistent and name files that are there,
  * with the content they had when their step was accepted (cp_rundir.h), and its exchange
@@ -549,7 +551,9 @@ static int accept_step(cp_ctx *x, long n, double t, double dt, double dt_next, c
     const cp_progress before = *p;
     cp_rundir_record_step(x->rd, p, &sf, n, t, dt_next);
     p->res_final = c->scheme == CP_TIME_STEP ? NAN : fmax(so->r_phi / c->tol_phi, so->r_p / c->tol_p_pa);
-    CM_TRY(progress_write(x));
+    /* every step commits atomically; at the cadence of [coupling] checkpoint_steps |
+     * checkpoint_interval_s it is also a durable checkpoint (coupler/cp_rundir.h) */
+    CM_TRY(progress_write_ckpt(x, cp_rundir_checkpoint_due(x->rd, c, n, t)));
     /* after the commit: pointers, clean-up */
     cp_rundir_after_commit(x->rd, &before, p, k, c->keep_last, c->max_iter);
     p->w_io += cm_wall_s() - tw;
@@ -944,6 +948,7 @@ int cp_run_resume(const char *run_dir, int quiet)
     if (!rc) rc = alloc_arrays(x);
     if (!rc) rc = resume_validate(x);
     if (!rc && strcmp(x->pg.status, "ok")) rc = cp_rundir_hist_load(x->rd, &x->pg);
+    if (rc) rc = cp_rundir_refusal_hint(x->rd, rc);
     if (!rc) cp_rundir_set_committed(x->rd, &x->pg);
     if (!rc && !strcmp(x->pg.status, "ok")) {
         say(x, "%s: the run is complete (step %ld, t = %.6g s)", x->run, x->pg.step, x->pg.time_s);

@@ -27,6 +27,11 @@ struct cp_rundir {
     cp_progress commit;      /* the record as the last progress.json written holds it */
     char *hist;              /* history.csv as it is to be written */
     size_t hist_len, hist_cap;
+    /* the last durable checkpoint (checkpoint.json): its state and SAV are kept until the
+     * next checkpoint is durable ("": none known); its wall clock and step */
+    char ckpt_flow[256], ckpt_sav[256];
+    double ckpt_wall;
+    long ckpt_step;
 };
 
 
@@ -261,7 +266,66 @@ void cp_progress_init(cp_progress *p, const char *scheme, const char *workers)
     p->hist_bytes = -1;
 }
 
-int cp_rundir_progress_write(cp_rundir *d, const cp_progress *p)
+int cp_rundir_progress_write(cp_rundir *d, const cp_progress *p) { return cp_rundir_commit(d, p, 1); }
+
+/* Unlink RUN/r unless it is "" or one of the names keep[0..n). */
+static void unlink_unless(const cp_rundir *d, const char *r, const char *const *keep, int n)
+{
+    if (!r[0]) return;
+    for (int i = 0; i < n; i++)
+        if (!strcmp(r, keep[i])) return;
+    char path[CP_PATHN];
+    cp_rundir_rel(d, r, path, sizeof path);
+    unlink(path);
+}
+
+/* progress.json's text published: by rename alone, or (checkpoint) fsynced, renamed, then
+ * linked as checkpoint.json (the same bytes, the same inode: the next progress.json is a
+ * new file) and the run folder synced once for both names. The data is on disk before
+ * either name can point at it, so a power loss at any moment leaves a checkpoint.json
+ * that names the last durable record or the one before. */
+static int publish_record(const cp_rundir *d, const char *text, size_t len, int checkpoint)
+{
+    char path[CP_PATHN], ck[CP_PATHN], tmp[CP_PATHN + 32];
+    cp_rundir_rel(d, "progress.json", path, sizeof path);
+    if (!checkpoint) {
+        const cm_io atomic_only = {0, NULL};
+        return cm_write_file_atomic(path, text, len, &atomic_only);
+    }
+    CM_TRY(cm_atomic_tmpname(path, tmp, sizeof tmp));
+    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) CM_FAIL(CM_ERR_IO, "cannot write %s: %s", tmp, strerror(errno));
+    int ok = write(fd, text, len) == (ssize_t)len && fsync(fd) == 0;
+    int e = errno;
+    if (close(fd) != 0 && ok) { ok = 0; e = errno; }
+    if (!ok || rename(tmp, path) != 0) {
+        if (ok) e = errno;
+        unlink(tmp);
+        CM_FAIL(CM_ERR_IO, "cannot write %s: %s", path, strerror(e));
+    }
+    cp_rundir_rel(d, "checkpoint.json", ck, sizeof ck);
+    cp_sfmt(tmp, sizeof tmp, "%s.tmp.%ld", ck, (long)getpid());
+    unlink(tmp);
+    if (link(path, tmp) != 0 || rename(tmp, ck) != 0) {
+        e = errno;
+        unlink(tmp);
+        CM_FAIL(CM_ERR_IO, "cannot link %s to %s: %s", ck, path, strerror(e));
+    }
+    (void)cm_sync_dir(d->run); /* best effort, as every folder sync (common/fsutil.h) */
+    return CM_OK;
+}
+
+static int record_write(cp_rundir *d, const cp_progress *p, int checkpoint);
+static int sync_named(const cp_rundir *d, const cp_progress *p);
+
+int cp_rundir_commit(cp_rundir *d, const cp_progress *p, int checkpoint)
+{
+    /* a checkpoint: the files the record names durable before the record itself */
+    if (checkpoint && (p->step > 0 || p->m2f[0])) CM_TRY(sync_named(d, p));
+    return record_write(d, p, checkpoint);
+}
+
+static int record_write(cp_rundir *d, const cp_progress *p, int checkpoint)
 {
     cm_json *j;
     CM_TRY(cm_json_create(&j));
@@ -321,11 +385,22 @@ int cp_rundir_progress_write(cp_rundir *d, const cp_progress *p)
         char h[20];
         cp_fnv_hex(text, len + 1, h);
         if (ck) memcpy(ck + 13, h, 16);
-        rc = cm_write_file_atomic(path, text, len + 1, NULL);
+        rc = publish_record(d, text, len + 1, checkpoint);
         free(text);
     }
     cm_json_free(j);
     if (!rc) d->commit = *p;
+    if (!rc && checkpoint) {
+        /* the checkpoint before this one is superseded: its state and SAV go (unless this
+         * record names them) */
+        const char *keep[2] = {p->flow_state, p->mech_sav};
+        if (d->ckpt_step > 0 || d->ckpt_flow[0]) unlink_unless(d, d->ckpt_flow, keep, 2);
+        if (d->ckpt_step > 0) unlink_unless(d, d->ckpt_sav, keep, 2);
+        cp_sfmt(d->ckpt_flow, sizeof d->ckpt_flow, "%s", p->flow_state);
+        cp_sfmt(d->ckpt_sav, sizeof d->ckpt_sav, "%s", p->mech_sav);
+        d->ckpt_step = p->step;
+        d->ckpt_wall = cm_wall_s();
+    }
     return rc;
 }
 
@@ -365,10 +440,28 @@ static int dstr(const cm_json_doc *d, const char *k, char *buf, size_t n)
     return CM_OK;
 }
 
+static int read_record(cp_rundir *d, const char *name, cp_progress *p);
+
 int cp_rundir_progress_read(cp_rundir *d, cp_progress *p)
 {
+    CM_TRY(read_record(d, "progress.json", p));
+    /* the last durable checkpoint's state stays until this session makes the next one */
+    cp_progress *c = malloc(sizeof *c);
+    const cp_progress *src = p;
+    if (c && read_record(d, "checkpoint.json", c) == CM_OK) src = c;
+    cm_error_clear();
+    cp_sfmt(d->ckpt_flow, sizeof d->ckpt_flow, "%s", src->flow_state);
+    cp_sfmt(d->ckpt_sav, sizeof d->ckpt_sav, "%s", src->mech_sav);
+    d->ckpt_step = src->step;
+    d->ckpt_wall = cm_wall_s();
+    free(c);
+    return CM_OK;
+}
+
+static int read_record(cp_rundir *d, const char *name, cp_progress *p)
+{
     char path[CP_PATHN];
-    cp_rundir_rel(d, "progress.json", path, sizeof path);
+    cp_rundir_rel(d, name, path, sizeof path);
     char *t = NULL;
     size_t len;
     int rc = cm_read_file(path, &t, &len);
@@ -636,6 +729,52 @@ int cp_rundir_resume_check(const cp_rundir *d, const cp_progress *p, const cp_co
 
 /* ---------------------------------------------------------------- accepting a step */
 
+/* The step's new exchange folders (step_N/iter_K and step_N) of an exchange file path. */
+static void exchange_dirs(const char *m2f, char *step_dir, char *ex_dir, size_t n)
+{
+    cp_sfmt(step_dir, n, "%s", m2f);
+    for (int up = 0; up < 2; up++) {
+        char *sl = strrchr(step_dir, '/');
+        if (sl) *sl = 0;
+    }
+    cp_sfmt(ex_dir, n, "%s", step_dir);
+    char *sl = strrchr(ex_dir, '/');
+    if (sl) *sl = 0;
+}
+
+/* The files record p names (state, SAV, its two exchange files, history.csv) made durable
+ * together with their folders and the exchange folders up to the run folder (which is
+ * synced with progress.json): one batch of fsyncs (common/fsutil.h). */
+static int sync_named(const cp_rundir *d, const cp_progress *p)
+{
+    char fl[CP_PATHN], sv[CP_PATHN], m2f[CP_PATHN], f2m[CP_PATHN], hist[CP_PATHN], sd[CP_PATHN], ed[CP_PATHN];
+    const char *files[5];
+    int nf = 0;
+    cp_rundir_rel(d, p->mech_sav, sv, sizeof sv);
+    files[nf++] = sv;
+    cp_rundir_rel(d, p->m2f, m2f, sizeof m2f);
+    files[nf++] = m2f;
+    if (p->step > 0) {
+        cp_rundir_rel(d, p->flow_state, fl, sizeof fl);
+        files[nf++] = fl;
+        size_t lm = strlen(m2f);
+        cp_sfmt(f2m, sizeof f2m, "%.*sflow_to_mech.h5", (int)(lm > 15 ? lm - 15 : 0), m2f);
+        files[nf++] = f2m;
+    }
+    cp_rundir_rel(d, "history.csv", hist, sizeof hist);
+    if (cm_path_exists(hist)) files[nf++] = hist;
+    exchange_dirs(m2f, sd, ed, sizeof sd);
+    const char *dirs[2] = {sd, ed};
+    return cm_make_durable_all(files, nf, dirs, 2, NULL);
+}
+
+int cp_rundir_checkpoint_due(const cp_rundir *d, const cp_config *c, long step, double t)
+{
+    if (t >= c->t_end_s * (1 - 1e-9)) return 1;               /* the last step */
+    if (c->ckpt_steps > 0 && step - d->ckpt_step >= c->ckpt_steps) return 1;
+    return cm_wall_s() - d->ckpt_wall >= c->ckpt_wall_s;
+}
+
 int cp_rundir_promote(const cp_rundir *d, long n, int k, long session, cp_step_files *f)
 {
     char fst[CP_PATHN], msav[CP_PATHN], dflow[CP_PATHN], dsav[CP_PATHN], f2m[CP_PATHN], m2f[CP_PATHN];
@@ -650,24 +789,8 @@ int cp_rundir_promote(const cp_rundir *d, long n, int k, long session, cp_step_f
     CM_TRY(ex_run_exchange_path(".", n, k, "mech_to_flow", f->r_m2f, sizeof f->r_m2f));
     CM_TRY(ex_run_exchange_path(d->run, n, k, "flow_to_mech", f2m, sizeof f2m));
     CM_TRY(ex_run_exchange_path(d->run, n, k, "mech_to_flow", m2f, sizeof m2f));
-    /* the commit's files durable together (common/fsutil.h), with the step's new exchange
-     * folders up to the run folder (which is synced with progress.json) */
-    char step_dir[CP_PATHN], ex_dir[CP_PATHN];
-    cp_sfmt(step_dir, sizeof step_dir, "%s", m2f);
-    for (int up = 0; up < 2; up++) {
-        char *sl = strrchr(step_dir, '/');
-        if (sl) *sl = 0;
-    }
-    cp_sfmt(ex_dir, sizeof ex_dir, "%s", step_dir);
-    char *sl = strrchr(ex_dir, '/');
-    if (sl) *sl = 0;
-    /* history.csv too (written just before, not synced: cp_rundir_hist_write_io): one
-     * batch of fsyncs for the step instead of its own file and folder syncs */
-    char hist[CP_PATHN];
-    cp_rundir_rel(d, "history.csv", hist, sizeof hist);
-    const char *files[5] = {dflow, dsav, f2m, m2f, hist};
-    const char *dirs[2] = {step_dir, ex_dir};
-    CM_TRY(cm_make_durable_all(files, 5, dirs, 2, NULL));
+    /* made durable by the commit when it is a checkpoint (cp_rundir_commit); until then
+     * published by rename only: atomic for every reader and a killed process */
     /* what a resume checks: the hashes of the files the next step starts from */
     CM_TRY(cp_file_fnv(dflow, f->h_flow));
     CM_TRY(cp_file_fnv(dsav, f->h_sav));
@@ -702,14 +825,11 @@ void cp_rundir_after_commit(const cp_rundir *d, const cp_progress *old, const cp
     cp_point_link(dd, "flow.h5", p->flow_state + 6);
     cp_rundir_rel(d, "mech", dd, sizeof dd);
     cp_point_link(dd, "mech.sav", p->mech_sav + 5);
-    if (old->flow_state[0] && strcmp(old->flow_state, p->flow_state)) {
-        cp_rundir_rel(d, old->flow_state, dd, sizeof dd);
-        unlink(dd);
-    }
-    if (old->step > 0 && strcmp(old->mech_sav, p->mech_sav)) {
-        cp_rundir_rel(d, old->mech_sav, dd, sizeof dd);
-        unlink(dd);
-    }
+    /* the previous step's state and SAV, unless the last durable checkpoint names them
+     * (kept until the next checkpoint is durable: cp_rundir_commit) */
+    const char *keep[4] = {p->flow_state, p->mech_sav, d->ckpt_flow, d->ckpt_sav};
+    unlink_unless(d, old->flow_state, keep, 4);
+    if (old->step > 0) unlink_unless(d, old->mech_sav, keep, 4);
     cp_rundir_rel(d, "work", dd, sizeof dd);
     cp_rm_tree(dd);
     cm_mkdir_p(dd);
@@ -758,6 +878,20 @@ void cp_rundir_back_to_commit(cp_rundir *d, cp_progress *p, int quiet)
     cp_sfmt(r, sizeof r, "mech/mech_%06ld.sav", p->step + 1);
     cp_rundir_rel(d, r, path, sizeof path);
     unlink(path);
+}
+
+int cp_rundir_refusal_hint(const cp_rundir *d, int rc)
+{
+    char pj[CP_PATHN], ck[CP_PATHN];
+    cp_rundir_rel(d, "progress.json", pj, sizeof pj);
+    cp_rundir_rel(d, "checkpoint.json", ck, sizeof ck);
+    struct stat a, b;
+    if (rc != CM_ERR_INPUT || stat(ck, &b) != 0 || (stat(pj, &a) == 0 && a.st_ino == b.st_ino && a.st_dev == b.st_dev))
+        return rc;
+    char msg[8192];
+    cp_sfmt(msg, sizeof msg, "%s", cm_error_msg());
+    return cm_error_set_at(__FILE__, __LINE__, rc, "%s; %s is the last durable checkpoint, an earlier step (after a "
+                           "power loss: `cp %s %s`, then resume again)", msg, ck, ck, pj);
 }
 
 /* ---------------------------------------------------------------- lock */

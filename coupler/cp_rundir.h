@@ -29,10 +29,19 @@
  *    the file names of its step) or that names a file that is missing or differs from the
  *    one accepted; cp_rundir_hist_load() restores history.csv's committed rows exactly
  *    (a row after them, of a step that did not commit, is dropped).
- *  - A step's candidates get new names; cp_rundir_promote() moves the accepted ones in and
- *    makes them durable with the step's exchange files; the previous accepted state is
- *    deleted (cp_rundir_after_commit) only after progress.json names the new one, so a
- *    SIGKILL anywhere leaves a resumable run.
+ *  - A step's candidates get new names; cp_rundir_promote() moves the accepted ones in
+ *    (rename); the previous accepted state is deleted (cp_rundir_after_commit) only after
+ *    progress.json names the new one, so a SIGKILL anywhere leaves a resumable run: every
+ *    commit is atomic (temporary + rename), and a killed process loses nothing the page
+ *    cache holds (common/fsutil.h).
+ *  - Durable checkpoints (power loss, kernel crash): a commit is also a checkpoint at the
+ *    cadence of cp_rundir_checkpoint_due() and at the start and end of a session. Its files
+ *    are fsynced before the record, and the record is linked as checkpoint.json; the state
+ *    and SAV it names are kept until the next checkpoint is durable (however many steps
+ *    commit in between). After a power loss progress.json may name files that never
+ *    reached the disk: the resume refuses it naming the file, and
+ *    `cp RUN/checkpoint.json RUN/progress.json` then `coupler resume RUN` goes on from the
+ *    checkpoint (history.csv is cut back to its rows, later steps are recomputed).
  *  - cp_rundir_back_to_commit(): after a failed session the record is the committed one
  *    again (the call counts and wall times stay: they count the work done), history.csv is
  *    cut back to its committed bytes and the state files a failed commit moved in are removed.
@@ -115,7 +124,17 @@ int cp_rundir_make_dirs(const cp_rundir *d);
 int cp_rundir_clear_work(const cp_rundir *d);
 
 /* ---- progress.json */
-int cp_rundir_progress_write(cp_rundir *d, const cp_progress *p); /* on success p is the committed record */
+/* A checkpoint (cp_rundir_commit(d, p, 1)); on success p is the committed record. */
+int cp_rundir_progress_write(cp_rundir *d, const cp_progress *p);
+/* progress.json for p: published by rename (checkpoint 0), or a durable checkpoint: the
+ * files p names (state, SAV, exchange files, history.csv) and their folders fsynced, then
+ * progress.json fsynced, renamed and hard-linked as checkpoint.json, the run folder synced;
+ * the previous checkpoint's state and SAV removed (see the contract). */
+int cp_rundir_commit(cp_rundir *d, const cp_progress *p, int checkpoint);
+/* Whether the step just accepted (number step, ending at t) is to be a durable checkpoint:
+ * the last step, checkpoint_steps since the last, or checkpoint_interval_s of wall time
+ * since the last (cp_config.h). */
+int cp_rundir_checkpoint_due(const cp_rundir *d, const cp_config *c, long step, double t);
 int cp_rundir_progress_read(cp_rundir *d, cp_progress *p);
 const cp_progress *cp_rundir_committed(const cp_rundir *d);
 void cp_rundir_set_committed(cp_rundir *d, const cp_progress *p);
@@ -132,8 +151,8 @@ void cp_rundir_hist_add(cp_rundir *d, const char *fmt, ...) __attribute__((forma
 /* The header row for the scene's monitors and wells. */
 void cp_rundir_hist_header(cp_rundir *d, const cp_config *c);
 int cp_rundir_hist_write(const cp_rundir *d);
-/* The same with the writer's options (io->durable = 0: atomic only; the step's promote
- * makes it durable with the step's files, cp_rundir_promote). */
+/* The same with the writer's options (io->durable = 0: atomic only; a checkpoint makes it
+ * durable with the step's files, cp_rundir_commit). */
 int cp_rundir_hist_write_io(const cp_rundir *d, const cm_io *io);
 /* The committed rows of p's step (see the contract). */
 int cp_rundir_hist_load(cp_rundir *d, const cp_progress *p);
@@ -147,8 +166,8 @@ typedef struct {
 } cp_step_files;
 
 /* work/flow_N_K_sS.h5 and work/mech_N_K_sS.sav renamed to state/flow_N.h5 and
- * mech/mech_N.sav, made durable with iteration K's exchange files and history.csv (as
- * written last); their hashes. */
+ * mech/mech_N.sav (made durable, with iteration K's exchange files and history.csv, by a
+ * checkpoint: cp_rundir_commit); their hashes. */
 int cp_rundir_promote(const cp_rundir *d, long n, int k, long session, cp_step_files *f);
 /* The record of step n accepted at time t (the files, hashes and history marked). */
 void cp_rundir_record_step(const cp_rundir *d, cp_progress *p, const cp_step_files *f, long n, double t,
@@ -158,6 +177,10 @@ void cp_rundir_record_step(const cp_rundir *d, cp_progress *p, const cp_step_fil
  * keep_last, step n's iterations other than k removed. */
 void cp_rundir_after_commit(const cp_rundir *d, const cp_progress *old, const cp_progress *p, int k, int keep_last,
                             int max_iter);
+
+/* A resume refused with rc (CM_ERR_INPUT) while checkpoint.json is another record than
+ * progress.json: the message gets the way back to the checkpoint; rc returned. */
+int cp_rundir_refusal_hint(const cp_rundir *d, int rc);
 
 /* After a failed session (see the contract); quiet: no note on stderr. */
 void cp_rundir_back_to_commit(cp_rundir *d, cp_progress *p, int quiet);
