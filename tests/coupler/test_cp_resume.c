@@ -13,7 +13,9 @@
  *  - a bad scene is exit 2 naming the user's file, line and key before anything runs
  *    (`coupler check`, and `coupler run` first), a child's exit 2 during a run is exit 2,
  *    not retried, with the child's words (persistent: from the worker's log);
- *  - two runs started together into one --out: exactly one proceeds. */
+ *  - two runs started together into one --out: exactly one proceeds;
+ *  - after a simulated power loss (the files of the steps after the last durable checkpoint
+ *    gone), the checkpoint resumes to the identical history. */
 #include "tests/testlib.h"
 
 #include <signal.h>
@@ -339,6 +341,51 @@ TEST(cp_resume_refuses_damaged_run_or_recovers_exactly)
     /* and the untouched copy resumes to the clean run */
     CHECK_MSG(t_run(out, sizeof out, "%s/coupler resume %s --quiet", t_bin(), k) == 0, "%s", out);
     same_history(clean, k, "undamaged");
+}
+
+/* Durable checkpoints ([coupling] checkpoint_steps = 2, no wall-time cadence): the tiny
+ * column to t_end = 1000 s is 4 steps (123.46, 185.19, 277.78, 413.57 s), checkpoints at
+ * steps 0, 2 and 4 (the last step always). Killed in step 4, the run has committed step 3
+ * (progress.json, by rename) while checkpoint.json names step 2, whose state and SAV must
+ * still be there. A power loss is simulated by removing what only the step-3 commit named
+ * (its state and SAV were never fsynced): the resume refuses, naming the missing file and
+ * the checkpoint; put back, the checkpoint resumes to a history byte-identical to the
+ * uninterrupted run's, and exchange check passes on the resumed folder. */
+TEST(cp_power_loss_resumes_from_the_last_durable_checkpoint)
+{
+    const char *d = t_tmpdir();
+    char out[8192], clean[4096], k[4096], r[8192], sj[8192], ck[8192];
+    const char *sc = tiny_scene(d, "ckpt", "checkpoint_steps = 2\ncheckpoint_interval_s = 1e9\n");
+    CHECK_INT(t_run(out, sizeof out, "sed -i 's/^t_end_s = 400$/t_end_s = 1000/' %s", sc), 0);
+    snprintf(clean, sizeof clean, "%s/clean", d);
+    CHECK_MSG(t_run(out, sizeof out, "%s/coupler run %s --out %s --workers persistent --quiet", t_bin(), sc, clean) == 0,
+              "%s", out);
+    snprintf(sj, sizeof sj, "%s/summary.json", clean);
+    CHECK(t_json_num(sj, "counts.steps") == 4);
+    snprintf(ck, sizeof ck, "%s/checkpoint.json", clean);
+    CHECK(t_json_num(ck, "step") == 4); /* the last step is a checkpoint */
+    int calls = (int)(t_json_num(sj, "counts.flow_calls") + t_json_num(sj, "counts.mech_calls") +
+                      t_json_num(sj, "worker_sav_saves") + t_json_num(sj, "worker_state_saves"));
+    snprintf(k, sizeof k, "%s/killed", d);
+    CHECK_INT(t_run(out, sizeof out, "HBSIM_CP_SELFKILL=%d %s/coupler run %s --out %s --workers persistent --quiet",
+                    calls - 1, t_bin(), sc, k), 128 + 9);
+    snprintf(sj, sizeof sj, "%s/progress.json", k);
+    snprintf(ck, sizeof ck, "%s/checkpoint.json", k);
+    CHECK(t_json_num(sj, "step") == 3);
+    CHECK(t_json_num(ck, "step") == 2);
+    CHECK_MSG(!strcmp(t_json_str(ck, "flow_state"), "state/flow_000002.h5"), "%s", t_json_str(ck, "flow_state"));
+    CHECK_INT(t_run(out, sizeof out, "cd %s && test -f state/flow_000002.h5 && test -f mech/mech_000002.sav", k), 0);
+    snprintf(r, sizeof r, "%s/lost", d);
+    damaged_copy(k, r, "rm state/flow_000003.h5 mech/mech_000003.sav");
+    int rc = t_run(out, sizeof out, "%s/coupler resume %s --quiet", t_bin(), r);
+    CHECK_MSG(rc == 2 && strstr(out, "flow_000003.h5") && strstr(out, "checkpoint.json"), "exit %d: %s", rc, out);
+    CHECK_INT(t_run(out, sizeof out, "cp %s/checkpoint.json %s/progress.json", r, r), 0);
+    CHECK_MSG(t_run(out, sizeof out, "%s/coupler resume %s --quiet", t_bin(), r) == 0, "%s", out);
+    same_history(clean, r, "resumed from the checkpoint");
+    CHECK_MSG(t_run(out, sizeof out, "%s/exchange check -q %s", t_bin(), r) == 0, "%s", out);
+    /* and the killed run itself resumes from its last commit, to the same history */
+    CHECK_MSG(t_run(out, sizeof out, "%s/coupler resume %s --quiet", t_bin(), k) == 0, "%s", out);
+    same_history(clean, k, "resumed from the last commit");
 }
 
 /* bin_dir with a flowsim that passes `check` and fails every `step`/`serve` with exit 2 */
