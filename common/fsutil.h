@@ -21,7 +21,9 @@
  *                         the mech_to_flow file the next step starts from, history.csv);
  *   cm_make_durable()     the fsyncs alone, for a file published earlier (by this process
  *                         or a child) that has just become part of the commit: the coupler
- *                         syncs a step's accepted files before it writes progress.json.
+ *                         syncs a step's accepted files before it writes progress.json at a
+ *                         durable checkpoint (every checkpoint_interval_s of wall, the last
+ *                         step; the steps between commit by rename only: coupler/cp_rundir.h).
  * Writers below the program (the exchange library, the JSON writer, flowsim's restart
  * file) call cm_atomic_commit() with the cm_io options their caller passed down: a program
  * whose files are all candidates that its caller makes durable when it accepts them

@@ -335,12 +335,12 @@ cost_row() { # label, bin folder, scene, out
     res=$(tail -1 "$4/history.csv" | cut -d, -f8)
     awk -v l="$1" -v st=$(num steps) -v it=$(num coupling_iterations) -v t=$(num total) -v i=$(num io) -v sp=$(num spawn) \
         -v f=$(num flow) -v m=$(num mech) -v c="$us $ss" -v r="$res" \
-        'BEGIN {split(c, cc, " "); printf "   %-8s %6d %9.2f %8.2f %8.2f %7.2f %6.2f %6.2f %10.1f%% %14s\n", l, st, it/st, t, cc[1]+cc[2], i, sp, f+m, 100*(i+sp)/t, r}'
+        'BEGIN {split(c, cc, " "); printf "   %-8s %6d %9.2f %8.2f %8.2f %7.2f %6.2f %6.2f %6.2f %10.1f%% %14s\n", l, st, it/st, t, cc[1]+cc[2], i, sp, f, m, 100*(i+sp)/t, r}'
 }
 for sc in tz60 report; do
     if [ $sc = tz60 ]; then scene="$TMP/tz60.ini"; echo "   60-cell Terzaghi column (above; last column: the base pressure at 4500 s, Pa)"
     else scene=cases/report-10x20.ini; echo "   report scene (cases/report-10x20.ini, 15 days; last column: history.csv's 8th column at the end)"; fi
-    printf "   %-8s %6s %9s %8s %8s %7s %6s %6s %11s %14s\n" code steps iter/step wall_s cpu_s io_s spawn flow+me "io+spawn %" result
+    printf "   %-8s %6s %9s %8s %8s %7s %6s %6s %6s %11s %14s\n" code steps iter/step wall_s cpu_s io_s spawn flow mech "io+spawn %" result
     echo "   load: $(uptime | sed 's/.*load average: //')"
     if [ -n "${BENCH_BEFORE:-}" ] && [ -x "$BENCH_BEFORE/coupler" ]; then cost_row before "$BENCH_BEFORE" "$scene" "$TMP/cost_${sc}_before"
     else echo "   before   (set BENCH_BEFORE=DIR to a bin folder of the code before)"; fi
@@ -352,10 +352,21 @@ for sc in tz60 report; do
     cmp -s "$TMP/cost_${sc}_after/history.csv" "$TMP/cost_${sc}_files/history.csv" \
         && echo "   (files: keep_iterations = all; history.csv identical to after)" \
         || echo "   (files: keep_iterations = all; history.csv DIFFERENT from after)"
+    # the same binaries with every step a durable checkpoint (checkpoint_interval_s = 0: the
+    # fsyncs of each step's state, SAV, exchange files, history and progress.json, as before
+    # the checkpoint cadence; coupler/cp_rundir.h)
+    sed "s/^\[coupling\]/[coupling]\ncheckpoint_interval_s = 0/" "$scene" > "$TMP/cost_${sc}_dur.ini"
+    cost_row durable "$BIN" "$TMP/cost_${sc}_dur.ini" "$TMP/cost_${sc}_dur"
+    cmp -s "$TMP/cost_${sc}_after/history.csv" "$TMP/cost_${sc}_dur/history.csv" \
+        && echo "   (durable: a checkpoint every step; history.csv identical to after)" \
+        || echo "   (durable: a checkpoint every step; history.csv DIFFERENT from after)"
+    echo "   load after: $(uptime | sed 's/.*load average: //')"
 done
 echo "   targets (issue 12): Terzaghi column io + spawn <= 25 % of wall, <= 5 coupling iterations per step;"
 echo "   report scene persistent <= 1.0 s; the results the same within the coupling tolerance (1 Pa)."
-echo "   cpu_s: user + system of the coupler and its workers; flow+me: the children's Newton and solve time."
+echo "   cpu_s: user + system of the coupler and its workers; flow, mech: the children's Newton and solve time."
+echo "   after: every step commits by rename, a durable checkpoint (fsyncs) every checkpoint_interval_s = 10 s"
+echo "   of wall and at the last step; durable: the same binaries with a checkpoint every step."
 echo "   after: the candidates pass over the workers' sockets as exchange blocks (keep_iterations = accepted);"
 echo "   on a loaded machine wall time follows cpu_s times load / cores, so compare cpu_s; spawn in persistent"
 echo "   mode is the two wake-ups of a round trip plus the worker's summary writing (after its wall_s is taken)."
