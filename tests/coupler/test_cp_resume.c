@@ -281,6 +281,21 @@ static void damaged_copy(const char *src, const char *dst, const char *damage)
               "%s: %s", damage, out);
 }
 
+/* The run of sc into k (persistent workers) killed after the last call of its last step
+ * but the final results call, i.e. before that step commits, whatever the number of
+ * coupling iterations a step takes: the calls counted from the clean run's summary (every
+ * call the test hooks number: the launches and worker calls of both programs, the
+ * persistent workers' separate SAV and state saves included, cp_proc.h). */
+static void killed_in_the_last_step(const char *sc, const char *clean, const char *k)
+{
+    char out[8192], sj[8192];
+    snprintf(sj, sizeof sj, "%s/summary.json", clean);
+    int calls = (int)(t_json_num(sj, "counts.flow_calls") + t_json_num(sj, "counts.mech_calls") +
+                      t_json_num(sj, "worker_sav_saves") + t_json_num(sj, "worker_state_saves"));
+    CHECK_INT(t_run(out, sizeof out, "HBSIM_CP_SELFKILL=%d %s/coupler run %s --out %s --workers persistent --quiet",
+                    calls - 1, t_bin(), sc, k), 128 + 9);
+}
+
 TEST(cp_resume_refuses_damaged_run_or_recovers_exactly)
 {
     const char *d = t_tmpdir();
@@ -295,17 +310,9 @@ TEST(cp_resume_refuses_damaged_run_or_recovers_exactly)
     snprintf(clean, sizeof clean, "%s/clean", d);
     CHECK_MSG(t_run(out, sizeof out, "%s/coupler run %s --out %s --workers persistent --quiet", t_bin(), sc, clean) == 0,
               "%s", out);
-    snprintf(sj, sizeof sj, "%s/summary.json", clean);
-    /* every call the test hooks number: the launches and worker calls of both programs,
-     * the persistent workers' separate SAV and state saves included (cp_proc.h) */
-    int calls = (int)(t_json_num(sj, "counts.flow_calls") + t_json_num(sj, "counts.mech_calls") +
-                      t_json_num(sj, "worker_sav_saves") + t_json_num(sj, "worker_state_saves"));
     snprintf(k, sizeof k, "%s/killed", d);
-    /* killed late in step 3, after its last call (the flow state's save; the last call of
-     * the run writes the final results): steps 1 and 2 are committed, whatever the number
-     * of coupling iterations a step takes */
-    CHECK_INT(t_run(out, sizeof out, "HBSIM_CP_SELFKILL=%d %s/coupler run %s --out %s --workers persistent --quiet",
-                    calls - 1, t_bin(), sc, k), 128 + 9);
+    /* killed late in step 3, after its last call: steps 1 and 2 are committed */
+    killed_in_the_last_step(sc, clean, k);
     snprintf(sj, sizeof sj, "%s/progress.json", k);
     CHECK(t_json_num(sj, "step") == 2);
     CHECK(t_json_num(sj, "files_fnv1a.history_bytes") > 8192);
@@ -364,11 +371,8 @@ TEST(cp_power_loss_resumes_from_the_last_durable_checkpoint)
     CHECK(t_json_num(sj, "counts.steps") == 4);
     snprintf(ck, sizeof ck, "%s/checkpoint.json", clean);
     CHECK(t_json_num(ck, "step") == 4); /* the last step is a checkpoint */
-    int calls = (int)(t_json_num(sj, "counts.flow_calls") + t_json_num(sj, "counts.mech_calls") +
-                      t_json_num(sj, "worker_sav_saves") + t_json_num(sj, "worker_state_saves"));
     snprintf(k, sizeof k, "%s/killed", d);
-    CHECK_INT(t_run(out, sizeof out, "HBSIM_CP_SELFKILL=%d %s/coupler run %s --out %s --workers persistent --quiet",
-                    calls - 1, t_bin(), sc, k), 128 + 9);
+    killed_in_the_last_step(sc, clean, k);
     snprintf(sj, sizeof sj, "%s/progress.json", k);
     snprintf(ck, sizeof ck, "%s/checkpoint.json", k);
     CHECK(t_json_num(sj, "step") == 3);
