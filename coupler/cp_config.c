@@ -182,6 +182,8 @@ int cp_config_read(const char *scene_path, int scheme_override, const char *mesh
     TRY(cm_get_int_opt(cs, "divergence_growth", 1, 100, 2, &v)); c->div_growth = (int)v;
     static const char *const onoff[] = {"off", "on", NULL};
     TRY(read_accel(cs, onoff, &c->accel));
+    static const char *const pred[] = {"constant", "linear", NULL};
+    TRY(cm_get_choice_opt(cs, "predictor", pred, 0, &c->predictor_linear));
     static const char *const gran[] = {"step", "newton", NULL};
     TRY(cm_get_choice_opt(cs, "granularity", gran, 0, &c->newton_granular));
     if (c->newton_granular && c->scheme == CP_TIME_STEP)

@@ -25,6 +25,10 @@
  *             first relaxation of iqn-ils), acceleration_depth (3 columns), acceleration_reuse
  *             (0 steps for anderson, 8 for iqn-ils), acceleration_filter (1e-2; QR filter):
  *             coupler/cp_accel.h, docs/mech-coupling.md 4
+ *             predictor = constant | linear (constant): a step's first porosity input is the
+ *             last accepted mech_to_flow, or (linear) the intercept of flow's porosity law
+ *             extrapolated in time from the last two accepted steps (coupler/cp_scheme.h
+ *             cp_scheme_predict; docs/mech-coupling.md 4.5)
  *             max_retries (6), retry_cut (0.25): a step that did not converge (a child's
  *             exit 3, the coupling iteration) is retried with dt x cut; a child killed by a
  *             signal is retried once at the same dt; a child's exit 2 (bad input) or exit 1
@@ -73,6 +77,8 @@ typedef struct {
     double tol_phi, tol_p_pa;
     int max_iter, min_iter, div_growth;
     cp_accel_opts accel;           /* the relaxation of the porosity passed to flow (kind NONE: none) */
+    int predictor_linear;          /* predictor = linear: a step's first porosity input extrapolated
+                                    * from the last two accepted steps (cp_scheme_predict) */
     int newton_granular;           /* granularity = newton: a coupling iteration is one flow Newton
                                     * iteration (TH+/FLAC's mechanics per Newton iteration), not a
                                     * whole flow solve; iterative and jacobian schemes only */

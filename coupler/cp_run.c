@@ -57,6 +57,12 @@ typedef struct {
     double *mp_in, *mp_out;                     /* pore pressure echoed by the m2f fed to flow / the last one */
     double *p_prev, *phi_out_prev;              /* previous iteration */
     cp_accel *acc;                              /* the relaxation (NULL: none; coupler/cp_accel.h) */
+    /* predictor = linear (cp_scheme_predict): the first input of the step in progress as
+     * accepted (porosity, echoed pressure, its time) and the same of the step before */
+    double *st_phi, *st_p, *pr_phi, *pr_p;
+    double st_t, pr_t;
+    int pr_have;
+    cp_xfile xf_pred;                           /* the accepted mech_to_flow the prediction copies */
     double *ts_p1, *ts_p2;                      /* time-step divergence: p of the last 2 steps */
     int ts_have, ts_growth, ts_have_any;
     char msg_extra[1024];
@@ -296,6 +302,80 @@ static int predict_last(const cp_iter_state *is, int k, double rate_before)
  * batch's `save` writes, since nothing runs on the model in between). */
 static int deferring(const cp_ctx *x) { return cp_protocol_deferring(x->pr); }
 
+/* predictor = linear: the step's first input (x_in, the accepted mech_to_flow) kept, and,
+ * when the step before is known, replaced by its linear extrapolation in time
+ * (cp_scheme_predict; docs/mech-coupling.md 4.5), passed to flow as the relaxed copy is
+ * (write_relaxed: the accepted file with that porosity; m2f_in then names the copy). */
+static int predict_first(cp_ctx *x, long n, double dt, char *m2f_in, size_t m2f_size)
+{
+    int nc = x->n;
+    double tw = cm_wall_s();
+    cp_xfile_free(&x->xf_pred);
+    int rc = piped(x) ? cp_xfile_from_block(&x->xf_pred, x->b_acc) : cp_xfile_read(&x->xf_pred, m2f_in, NULL);
+    x->pg.w_io += cm_wall_s() - tw;
+    CM_TRY(rc);
+    /* the times are the files' own (their header's end of step), so that a resumed run,
+     * which reads the step before's file (predict_resume), predicts as the uninterrupted one */
+    memcpy(x->st_phi, x->x_in, sizeof(double) * (size_t)nc);
+    memcpy(x->st_p, x->mp_in, sizeof(double) * (size_t)nc);
+    x->st_t = x->xf_pred.h.time_s;
+    double dt_last = x->st_t - x->pr_t;
+    if (!x->pr_have || !(dt_last > 0)) return CM_OK;
+    double *xr = malloc(sizeof(double) * (size_t)nc);
+    if (!xr) CM_FAIL(CM_ERR_NOMEM, "out of memory");
+    /* c of the accepted file itself (after a failed attempt m_cfs holds that attempt's) */
+    const double *cfs = x->cfg.scheme == CP_JACOBIAN ? cp_xfile_get(&x->xf_pred, "pore_compressibility_mech") : NULL;
+    cp_scheme_predict(nc, x->st_phi, x->st_p, x->pr_phi, x->pr_p, cfs, dt / dt_last, xr);
+    char rx[PATHN];
+    tw = cm_wall_s();
+    rc = cp_iter_path(x->run, n, 0, x->cfg.keep_iter_all, "mech_to_flow_predicted", rx, sizeof rx);
+    if (!rc) {
+        ex_xblock_free(x->b_rel);
+        x->b_rel = NULL;
+        rc = write_relaxed(m2f_in, &x->xf_pred, piped(x) ? NULL : rx, xr, nc, 0, piped(x) ? &x->b_rel : NULL);
+    }
+    x->pg.w_io += cm_wall_s() - tw;
+    if (!rc) {
+        if (piped(x)) x->b_in = x->b_rel;
+        memcpy(x->x_in, xr, sizeof(double) * (size_t)nc);
+        cp_sfmt(m2f_in, m2f_size, "%s", rx);
+    }
+    free(xr);
+    return rc;
+}
+
+/* A resumed run with predictor = linear: the first input of its last accepted step (the
+ * accepted mech_to_flow of the step before it, the highest iteration of that step's
+ * exchange folder: a step's iterations end at the accepted one) as predict_first() kept it
+ * in the uninterrupted run. Without that file (step 1, or removed) the first step predicts
+ * nothing, as after step 1 of a new run. */
+static int predict_resume(cp_ctx *x)
+{
+    long m = x->pg.step - 1;
+    if (!x->cfg.predictor_linear || m < 0) return CM_OK;
+    char path[PATHN] = "";
+    for (int k = x->cfg.max_iter; k >= 0 && !path[0]; k--) {
+        char q[PATHN];
+        if (ex_run_exchange_path(x->run, m, k, "mech_to_flow", q, sizeof q) == CM_OK && cm_path_exists(q))
+            cp_sfmt(path, sizeof path, "%s", q);
+    }
+    if (!path[0]) return CM_OK;
+    cp_xfile f;
+    memset(&f, 0, sizeof f);
+    CM_TRY(cp_xfile_read(&f, path, &x->pg.w_io));
+    const double *phi = cp_xfile_get(&f, "porosity"), *pp = cp_xfile_get(&f, "pore_pressure_effective");
+    int rc = phi && pp ? CM_OK : cm_error_set_at(__FILE__, __LINE__, CM_ERR_FORMAT, "%s: no porosity or "
+                                                 "pore_pressure_effective", path);
+    if (!rc) {
+        memcpy(x->pr_phi, phi, sizeof(double) * (size_t)x->n);
+        memcpy(x->pr_p, pp, sizeof(double) * (size_t)x->n);
+        x->pr_t = f.h.time_s;
+        x->pr_have = 1;
+    }
+    cp_xfile_free(&f);
+    return rc;
+}
+
 static int step_iterate(cp_ctx *x, long n, double t0, double dt, int attempt, step_out *so)
 {
     const cp_config *c = &x->cfg;
@@ -344,6 +424,7 @@ static int step_iterate(cp_ctx *x, long n, double t0, double dt, int attempt, st
             double *const out[2] = {x->x_in, x->mp_in};
             CM_TRY(read_fields(m2f_in, 2, names, out, NULL, nc));
         }
+        if (k == 0 && c->predictor_linear) CM_TRY(predict_first(x, n, dt, m2f_in, sizeof m2f_in));
         int last = deferring(x) && !ng && c->scheme != CP_TIME_STEP && predict_last(&is, k, x->rate);
         int rc = flow_call(x, n, k, logdir, attempt, t_to, dt, state_in, m2f_in, fst, f2m, k > 0 ? fst_prev : NULL,
                            last);
@@ -553,6 +634,13 @@ static int accept_step(cp_ctx *x, long n, double t, double dt, double dt_next, c
     /* after the commit: pointers, clean-up */
     cp_rundir_after_commit(x->rd, &before, p, k, c->keep_last, c->max_iter);
     p->w_io += cm_wall_s() - tw;
+    if (c->predictor_linear) { /* this step's first input becomes the step before's */
+        double *t1 = x->pr_phi, *t2 = x->pr_p;
+        x->pr_phi = x->st_phi; x->pr_p = x->st_p;
+        x->st_phi = t1; x->st_p = t2;
+        x->pr_t = x->st_t;
+        x->pr_have = 1;
+    }
     if (x->b_m2f) { /* the next step's first flow call takes this step's mech_to_flow */
         ex_xblock_free(x->b_acc);
         x->b_acc = x->b_m2f;
@@ -626,7 +714,7 @@ static int alloc_arrays(cp_ctx *x)
     size_t n = (size_t)x->n;
     double **arr[] = {&x->f_p, &x->f_pa, &x->f_pg, &x->f_t, &x->f_sa, &x->f_sg, &x->f_sh, &x->f_si,
                       &x->m_phi, &x->m_cfs, &x->x_in, &x->p_prev, &x->phi_out_prev,
-                      &x->ts_p1, &x->ts_p2, &x->mp_in, &x->mp_out};
+                      &x->ts_p1, &x->ts_p2, &x->mp_in, &x->mp_out, &x->st_phi, &x->st_p, &x->pr_phi, &x->pr_p};
     for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) {
         *arr[i] = calloc(n, sizeof(double));
         if (!*arr[i]) CM_FAIL(CM_ERR_NOMEM, "out of memory");
@@ -639,12 +727,13 @@ static void ctx_free(cp_ctx *x)
 {
     double *arr[] = {x->f_p, x->f_pa, x->f_pg, x->f_t, x->f_sa, x->f_sg, x->f_sh, x->f_si,
                      x->m_phi, x->m_cfs, x->x_in, x->p_prev, x->phi_out_prev, x->ts_p1, x->ts_p2,
-                     x->mp_in, x->mp_out};
+                     x->mp_in, x->mp_out, x->st_phi, x->st_p, x->pr_phi, x->pr_p};
     for (size_t i = 0; i < sizeof arr / sizeof arr[0]; i++) free(arr[i]);
     cp_accel_free(x->acc);
     x->acc = NULL;
     cp_xfile_free(&x->xf_f2m);
     cp_xfile_free(&x->xf_m2f);
+    cp_xfile_free(&x->xf_pred);
     ex_xblock_free(x->b_f2m);
     ex_xblock_free(x->b_m2f);
     ex_xblock_free(x->b_rel);
@@ -943,6 +1032,7 @@ int cp_run_resume(const char *run_dir, int quiet)
     x->n = x->cfg.n_cells;
     if (!rc) rc = alloc_arrays(x);
     if (!rc) rc = resume_validate(x);
+    if (!rc && strcmp(x->pg.status, "ok")) rc = predict_resume(x);
     if (!rc && strcmp(x->pg.status, "ok")) rc = cp_rundir_hist_load(x->rd, &x->pg);
     if (!rc) cp_rundir_set_committed(x->rd, &x->pg);
     if (!rc && !strcmp(x->pg.status, "ok")) {

@@ -88,6 +88,16 @@ int cp_scheme_relax(const cp_scheme_iterate *it, cp_accel *a, double *phi_next)
     return rc;
 }
 
+void cp_scheme_predict(int n, const double *phi_n, const double *p_n, const double *phi_prev, const double *p_prev,
+                       const double *c, double ratio, double *phi_next)
+{
+    for (int q = 0; q < n; q++) {
+        double cq = c ? c[q] : 0.0;
+        double dy = (phi_n[q] - phi_prev[q]) - cq * (p_n[q] - p_prev[q]);
+        phi_next[q] = fmin(fmax(phi_n[q] + ratio * dy, 1e-6), 1 - 1e-6);
+    }
+}
+
 void cp_scheme_relaxed_field(const char *name, int n, const double *v, const double *phi, const double *phi_new,
                              double *out)
 {

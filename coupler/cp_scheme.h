@@ -70,6 +70,17 @@ typedef struct {
  * back with the new pressure and kept in [1e-6, 1 - 1e-6]. phi_next: n values. */
 int cp_scheme_relax(const cp_scheme_iterate *it, cp_accel *a, double *phi_next);
 
+/* The first porosity input of a step (predictor = linear, docs/mech-coupling.md 4.5): the
+ * intercept y = phi - c p of flow's porosity law extrapolated linearly in time from the
+ * last two accepted steps, y_pred = y_n + ratio (y_n - y_{n-1}), ratio = dt_{n+1}/dt_n,
+ * both intercepts with this step's c (so that the change predicted is the part of the
+ * porosity change the fixed-stress term c dp does not already carry), mapped back with
+ * the pressure echoed by the accepted file and kept in [1e-6, 1 - 1e-6]:
+ * phi_next = phi_n + ratio ((phi_n - phi_{n-1}) - c (p_n - p_{n-1})). c NULL: 0.
+ * phi_next may alias none of the inputs. */
+void cp_scheme_predict(int n, const double *phi_n, const double *p_n, const double *phi_prev, const double *p_prev,
+                       const double *c, double ratio, double *phi_next);
+
 /* A field of the relaxed copy of a mech_to_flow file: porosity -> phi_new, porosity_change
  * shifted by phi_new - phi (phi: the file's porosity), any other field unchanged. */
 void cp_scheme_relaxed_field(const char *name, int n, const double *v, const double *phi, const double *phi_new,

@@ -3,7 +3,8 @@
  *    and SIGKILL of its process group at random times) with spawn and with persistent
  *    workers, every `coupler resume` ends with a history.csv byte-identical to the
  *    uninterrupted run (a non-round dt_init_s = 123.4567891234, so progress.json's time and
- *    next step must round-trip exactly); HBSIM_TEST_RESUME_KILLS=N for more points;
+ *    next step must round-trip exactly); HBSIM_TEST_RESUME_KILLS=N for more points; also
+ *    with predictor = linear (a step's first input extrapolated from the two before);
  *  - a full disk (a small tmpfs, root only) or a child's injected write failure stops the
  *    run with exit 1 and the child's message, no dt cut, the last good state intact, and a
  *    resume after space is freed gives the identical history;
@@ -106,11 +107,11 @@ static int run_killed_after(const char *scene, const char *run, const char *work
     return st;
 }
 
-static void resume_at_kill_points(const char *workers)
+static void resume_at_kill_points(const char *workers, const char *extra)
 {
     const char *d = t_tmpdir();
     char out[8192], clean[4096], r[4096], sj[8192];
-    const char *sc = tiny_scene(d, "tiny", NULL);
+    const char *sc = tiny_scene(d, "tiny", extra);
     snprintf(clean, sizeof clean, "%s/clean", d);
     double w0;
     struct timespec a, b;
@@ -164,8 +165,15 @@ static void resume_at_kill_points(const char *workers)
     CHECK(hit >= kills / 2);
 }
 
-TEST(cp_resume_identical_at_kill_points_spawn) { resume_at_kill_points("spawn"); }
-TEST(cp_resume_identical_at_kill_points_persistent) { resume_at_kill_points("persistent"); }
+TEST(cp_resume_identical_at_kill_points_spawn) { resume_at_kill_points("spawn", NULL); }
+TEST(cp_resume_identical_at_kill_points_persistent) { resume_at_kill_points("persistent", NULL); }
+/* predictor = linear: steps 2 and 3 start from an extrapolation of the two steps before, so
+ * a resumed run must find the step before's accepted mech_to_flow again (coupler/cp_run.c
+ * predict_resume) */
+TEST(cp_resume_identical_at_kill_points_predictor)
+{
+    resume_at_kill_points("persistent", "predictor = linear\n");
+}
 
 /* Progress of a stopped run: step, time and the history's rows agree with a prefix of the
  * clean run, no step was cut. */

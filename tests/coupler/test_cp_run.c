@@ -123,6 +123,23 @@ TEST(cp_terzaghi_jacobian_within_1pct)
     CHECK_INT(t_run(out, sizeof out, "%s/exchange check -q %s", t_bin(), run), 0);
 }
 
+/* The same with [coupling] predictor = linear (a step's first porosity input extrapolated
+ * from the two steps before, docs/mech-coupling.md 4.5). On this column the total vertical
+ * stress is constant and b^2/K_v is the exact pore-volume response, so the intercept the
+ * predictor extrapolates stays put (measured: the same 165 iterations as above): the check
+ * is that the predictor's path (its times, its copy of the accepted file) leaves the exact
+ * solution as it was; test_cp_predict.c has a scene where it does move the iteration. */
+TEST(cp_terzaghi_jacobian_linear_predictor_within_1pct)
+{
+    const char *sc;
+    char run[4096], sj[8192];
+    double ep, es;
+    terzaghi_jacobian("terzp", "aitken = on\npredictor = linear\n", &sc, run, sizeof run, sj, sizeof sj, &ep, &es);
+    CHECK(ep < 0.01);
+    CHECK(es < 0.01);
+    CHECK(t_json_num(sj, "coupling_residual_final") <= 1.0);
+}
+
 TEST(cp_terzaghi_jacobian_per_newton_iteration_within_1pct)
 {
     /* granularity = newton (TH+/FLAC's way: mechanics after every flow Newton iteration,

@@ -1,6 +1,7 @@
 /* test_cp_scheme.c - the coupling scheme's numerics on arrays (coupler/cp_scheme.h), no
  * processes: the convergence measure, the verdicts on residual sequences, the relaxation
- * through the intercept of flow's porosity law, the relaxed copy's fields and tau. */
+ * through the intercept of flow's porosity law, the relaxed copy's fields, the linear
+ * predictor of a step's first input and tau. */
 #include "tests/testlib.h"
 #include "coupler/cp_scheme.h"
 
@@ -132,6 +133,34 @@ TEST(cp_scheme_relaxed_fields_and_clamp)
     CHECK_ABS(nx[0], 0.25, 0);
     CHECK_ABS(nx[1], 1 - 1e-6, 0);
     cp_accel_free(acc);
+}
+
+/* The linear predictor (cp_scheme_predict) against an intercept exactly linear in time:
+ * y(t) = y0 + s t, phi_i = y(t_i) + c p_i with unrelated pressures p_i. From the accepted
+ * states at t_{n-1} and t_n it must give y(t_{n+1}) + c p_n for any step ratio (the part of
+ * the porosity change the fixed-stress term c dp carries is not extrapolated), the
+ * constant predictor at ratio 0, and stay inside (0, 1). */
+TEST(cp_scheme_linear_predictor_exact_for_an_intercept_linear_in_time)
+{
+    const double y0[3] = {0.30, 0.25, 0.999}, s[3] = {-2e-9, 5e-10, 1e-6}, c[3] = {2e-9, 0, 1e-9};
+    const double t1 = 1000.0, t2 = 1640.0, p1[3] = {12e6, 9e6, 5e6}, p2[3] = {11.2e6, 9.5e6, 5e6};
+    double phi1[3], phi2[3], out[3];
+    for (int q = 0; q < 3; q++) {
+        phi1[q] = y0[q] + s[q] * t1 + c[q] * p1[q];
+        phi2[q] = y0[q] + s[q] * t2 + c[q] * p2[q];
+    }
+    const double ratios[3] = {0.0, 1.0, 2.0};
+    for (int i = 0; i < 3; i++) {
+        double t3 = t2 + ratios[i] * (t2 - t1);
+        cp_scheme_predict(3, phi2, p2, phi1, p1, c, ratios[i], out);
+        for (int q = 0; q < 2; q++) CHECK_ABS(out[q], y0[q] + s[q] * t3 + c[q] * p2[q], 1e-15);
+        /* cell 2 rises past 1 at ratio 2 (0.999 + 1e-6 t3 + 5e-3): kept below 1 */
+        double want = fmin(y0[2] + s[2] * t3 + c[2] * p2[2], 1 - 1e-6);
+        CHECK_ABS(out[2], want, 1e-15);
+    }
+    /* c NULL: the porosity itself extrapolated (the lagged schemes) */
+    cp_scheme_predict(3, phi2, p2, phi1, p1, NULL, 1.0, out);
+    CHECK_ABS(out[0], 2 * phi2[0] - phi1[0], 1e-15);
 }
 
 /* tau = b^2/K_dr / (phi (S_A c_w + S_G/p)): water only, 1/M = phi c_w; with gas the gas
