@@ -128,7 +128,7 @@ TEST(cp_terzaghi_jacobian_within_1pct)
  * stress is constant and b^2/K_v is the exact pore-volume response, so the intercept the
  * predictor extrapolates stays put (measured: the same 165 iterations as above): the check
  * is that the predictor's path (its times, its copy of the accepted file) leaves the exact
- * solution as it was; test_cp_predict.c has a scene where it does move the iteration. */
+ * solution as it was; test_cp_warm.c has a scene where it does move the iteration. */
 TEST(cp_terzaghi_jacobian_linear_predictor_within_1pct)
 {
     const char *sc;

@@ -14,7 +14,8 @@
  * same start state), never by what the worker ran before: a run whose step is retried
  * after a worker was killed (the flow worker lives on through a mechanics worker's death,
  * or is new), and a run SIGKILLed and resumed, end with a history.csv byte-identical to the
- * uninterrupted persistent run. */
+ * uninterrupted persistent run. Also here, with the same oracle and bounds: the linear
+ * predictor of a step's first input against the constant one. */
 #include "tests/testlib.h"
 #include "exchange/reader.h"
 #include "exchange/runpath.h"
@@ -24,7 +25,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* SRC with t_end_d = DAYS and EXTRA lines appended at the end of [coupling]. */
+/* SRC with t_end_d = DAYS and EXTRA lines appended at the end of [coupling] (a predictor
+ * line of SRC is dropped when EXTRA sets it: a key may be given once). */
 static const char *short_scene(char *path, size_t n, const char *dir, const char *tag, const char *src,
                                const char *days, const char *extra)
 {
@@ -40,6 +42,7 @@ static const char *short_scene(char *path, size_t n, const char *dir, const char
             if (in_coupling && extra) l += (size_t)snprintf(text + l, sizeof text - l, "%s\n", extra);
             in_coupling = !strncmp(line, "[coupling]", 10);
         }
+        if (extra && strstr(extra, "predictor") && !strncmp(line, "predictor", 9)) continue;
         if (!strncmp(line, "t_end_d", 7)) l += (size_t)snprintf(text + l, sizeof text - l, "t_end_d = %s\n", days);
         else l += (size_t)snprintf(text + l, sizeof text - l, "%s", line);
     }
@@ -215,4 +218,39 @@ TEST(cp_warm_start_matches_cold_report)
     static char sc[4096];
     const char *s = short_scene(sc, sizeof sc, t_tmpdir(), "rep", "cases/report-10x20.ini", "1", "workers = persistent");
     warm_equals_cold(s, "report", 100, 1e-6, "results.settlement_top_max_m", 10 * 1e-6 * 20);
+}
+
+/* [coupling] predictor = linear (coupler/cp_scheme.h cp_scheme_predict, docs/mech-coupling.md
+ * 4.5): a step's first porosity input extrapolated from the two steps before instead of the
+ * last one repeated. Only where the iteration starts changes; each step still iterates to the
+ * same tolerances, so the answer must be the constant predictor's within the bounds above
+ * (the oracle: the run with predictor = constant). */
+/* The coarse Class 3 field scene (a well, hydrate dissociating, sub-stepped flow calls,
+ * steps growing 10 s .. 640 s) for its first 0.01 day with each predictor, persistent
+ * workers. Its tolerances: tol_pressure_pa 1000, tol_porosity 1e-5; the subsidence bound:
+ * the porosity bound over the 350 m column, 10 x 1e-5 x 350 m. */
+TEST(cp_predictor_linear_matches_constant_field)
+{
+    const char *d = t_tmpdir();
+    char sl[4096], sc[4096], rl[4096], rc[4096], out[8192], jl[8192], jc[8192];
+    short_scene(sl, sizeof sl, d, "lin", "cases/field-class3-rz-coarse.ini", "0.01", "predictor = linear");
+    short_scene(sc, sizeof sc, d, "con", "cases/field-class3-rz-coarse.ini", "0.01", "predictor = constant");
+    snprintf(rl, sizeof rl, "%s/lin", d);
+    snprintf(rc, sizeof rc, "%s/con", d);
+    CHECK_MSG(t_run(out, sizeof out, "%s/coupler run %s --out %s --quiet", t_bin(), sl, rl) == 0, "%s", out);
+    CHECK_MSG(t_run(out, sizeof out, "%s/coupler run %s --out %s --quiet", t_bin(), sc, rc) == 0, "%s", out);
+    snprintf(jl, sizeof jl, "%s/summary.json", rl);
+    snprintf(jc, sizeof jc, "%s/summary.json", rc);
+    CHECK(!strcmp(t_json_str(jl, "status"), "ok"));
+    CHECK(t_json_num(jl, "time_final_s") == t_json_num(jc, "time_final_s"));
+    CHECK(t_json_num(jl, "coupling_residual_final") <= 1.0);
+    double dp = final_field_diff(rl, rc, "flow_to_mech", "pore_pressure_effective");
+    double dphi = final_field_diff(rl, rc, "mech_to_flow", "porosity");
+    double sa = t_json_num(jl, "results.subsidence_top_max_m"), sb = t_json_num(jc, "results.subsidence_top_max_m");
+    t_info("final max |dp| %.3g Pa (tol 1000), |dphi| %.3g (tol 1e-5), subsidence %.9g vs %.9g m; coupling "
+           "iterations %g linear, %g constant", dp, dphi, sa, sb, t_json_num(jl, "counts.coupling_iterations"),
+           t_json_num(jc, "counts.coupling_iterations"));
+    CHECK_MSG(dp <= 10 * 1000, "pressure differs by %g Pa", dp);
+    CHECK_MSG(dphi <= 10 * 1e-5, "porosity differs by %g", dphi);
+    CHECK_MSG(fabs(sa - sb) <= 10 * 1e-5 * 350, "subsidence %.9g vs %.9g m", sa, sb);
 }
