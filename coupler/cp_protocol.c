@@ -38,12 +38,11 @@ struct cp_protocol {
     size_t sum_len[2];
 };
 
-/* Summaries come on the channel: every call a serial worker takes (cp_protocol_pipe()). The
- * MPI flavours' serve loops (flowsim/mpi_serve.c, mechsim/mpi_serve.c) read frames but do not
- * yet send a summary on the channel: with `ranks_flow` or `ranks_mech` they come as files. */
+/* Summaries come on the channel: every call a persistent worker takes (cp_protocol_pipe()),
+ * the MPI flavours' too (flowsim/mpi_serve.c, mechsim/mpi_serve.c: rank 0 sends the text). */
 static int sock_summary(const cp_protocol *pr)
 {
-    return cp_protocol_pipe(pr) && pr->cfg->ranks_flow == 0 && pr->cfg->ranks_mech == 0;
+    return cp_protocol_pipe(pr);
 }
 
 

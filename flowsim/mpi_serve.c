@@ -34,6 +34,8 @@ typedef struct {
     const ex_xblock *pipe_in; /* `--mech -`: the mech_to_flow frame of the line, every rank's copy (not owned) */
     char *pipe_out;     /* rank 0, `--export -`: the flow_to_mech block encoded, sent before the reply */
     size_t pipe_out_len;
+    char *sum_text;     /* rank 0, `--summary -`: the call's summary text, sent first (a failed call's too) */
+    size_t sum_len;
     long calls, saves, frames_in, frames_out;
 } serve_ctx;
 
@@ -69,7 +71,7 @@ static int gather_state(serve_ctx *c, fs_sim *s)
 }
 
 /* main.c cmd_step's summary (exchange/summary.c's schema), rank 0. */
-static int write_summary(const serve_ctx *c, const ex_flow_step *a, fs_sim *s, const fs_counters *k0,
+static int write_summary(serve_ctx *c, const ex_flow_step *a, fs_sim *s, const fs_counters *k0,
                          fs_production *prod, int rc, double wall_s, const cm_io *io)
 {
     const fs_model *m = c->m;
@@ -88,7 +90,13 @@ static int write_summary(const serve_ctx *c, const ex_flow_step *a, fs_sim *s, c
     for (int q = 0; q < m->neq; q++) cm_json_num(j, fs_equation_name(m, q), k->balance_step_worst[q]);
     cm_json_end_object(j);
     if (prod && !rc) fs_production_json(prod, j);
-    int wr = ex_summary_publish(j, a->summary, io);
+    int wr;
+    if (strcmp(a->summary, "-") != 0) wr = ex_summary_publish(j, a->summary, io);
+    else { /* `--summary -`: the text goes on the reply channel (main.c's serve) */
+        free(c->sum_text);
+        c->sum_text = NULL;
+        wr = ex_summary_publish_text(j, "the step's summary", &c->sum_text, &c->sum_len);
+    }
     cm_json_free(j);
     return wr;
 }
@@ -106,8 +114,6 @@ static int call_step(serve_ctx *c, const ex_flow_step *a)
     c->kept = NULL;
     c->kept_any = 0;
     c->calls++;
-    if (a->summary && !strcmp(a->summary, "-"))
-        CM_FAIL(CM_ERR_INPUT, "--summary -: the MPI flavour of flowsim writes summaries as files (give a PATH)");
     if (a->newton > 0 || a->iterate)
         CM_FAIL(CM_ERR_INPUT, "--newton/--iterate: the per-iteration coupling is not served by the MPI flavour of "
                 "flowsim (ranks_flow = 0 runs it)");
@@ -258,6 +264,14 @@ int fs_mpi_serve(MPI_Comm comm, fs_model *m, double rtol)
         }
         free(frame);
         frame = NULL;
+        { /* `--summary -`: rank 0's text first, a failed call's too (main.c's serve) */
+            int wr = c.sum_text && out ? ex_serve_summary_write(out, c.sum_text, c.sum_len) : CM_OK;
+            wr = cm_mpi_agree(comm, wr);
+            if (rc == CM_OK) rc = wr;
+        }
+        free(c.sum_text);
+        c.sum_text = NULL;
+        c.sum_len = 0;
         if (rc == CM_OK) { /* `--export -`: rank 0's block before the reply (rc is agreed here) */
             int wr = c.pipe_out ? ex_serve_frame_write(out, c.pipe_out, c.pipe_out_len) : CM_OK;
             if (c.pipe_out && wr == CM_OK) c.frames_out++;

@@ -60,12 +60,16 @@ static int hook_results(void *ctx, ms_model *m, const char *path, const cm_io *i
     return cm_mpi_agree(c->comm, rc);
 }
 
-/* One batch file on *cur (main.c's run_batch_on): the exit code, agreed. */
-static int run_batch_on(serve_ctx *c, ms_session *ss, const ex_mech_batch *b, cm_fault *fault, ms_model **cur)
+/* One batch file on *cur (main.c's run_batch_on): the exit code, agreed. `--summary -`
+ * (serve only: sum_text not NULL) puts rank 0's summary text in *sum_text for the reply
+ * channel, as the serial serve does; batch refuses it. */
+static int run_batch_on(serve_ctx *c, ms_session *ss, const ex_mech_batch *b, cm_fault *fault, ms_model **cur,
+                        char **sum_text, size_t *sum_len)
 {
-    if (b->summary && !strcmp(b->summary, "-")) { /* the serial serve's reply-channel summary */
+    int to_channel = b->summary && !strcmp(b->summary, "-");
+    if (to_channel && !sum_text) { /* batch: no reply channel */
         int rc = cm_error_set_at(__FILE__, __LINE__, CM_ERR_INPUT,
-                                 "--summary -: the MPI flavour of mechsim writes summaries as files (give a PATH)");
+                                 "--summary -: only in mechsim serve (the reply channel); give a PATH");
         if (c->rank == 0) fprintf(stderr, "mechsim batch: %s: %s\n", cm_status_name(rc), cm_error_msg());
         return cm_exit_code(rc);
     }
@@ -78,7 +82,10 @@ static int run_batch_on(serve_ctx *c, ms_session *ss, const ex_mech_batch *b, cm
     snprintf(msg, sizeof msg, "%s", rc == CM_OK ? "" : cm_error_msg());
     if (b->summary) {
         ms_walls w = {cm_wall_s() - t0, st.mech_s, st.io_s};
-        int jrc = c->rank == 0 ? ms_summary_write(b->summary, *cur, NULL, rc, msg, &w, &io) : CM_OK;
+        int jrc = CM_OK;
+        if (c->rank == 0)
+            jrc = to_channel ? ms_summary_text("the batch's summary", *cur, rc, msg, &w, b->brief, sum_text, sum_len)
+                             : ms_summary_write_opt(b->summary, *cur, NULL, rc, msg, &w, &io, b->brief);
         jrc = cm_mpi_agree(c->comm, jrc);
         if (rc == CM_OK && jrc != CM_OK) rc = jrc;
         else if (rc != CM_OK) cm_error_set_at(__FILE__, __LINE__, rc, "%s", msg);
@@ -112,7 +119,7 @@ int ms_mpi_batch(MPI_Comm comm, double rtol, int argc, char **argv)
     if (session_open(&c, &ss, 0) != CM_OK) return cm_exit_code(CM_ERR_NOMEM);
     cm_fault *fault = cm_fault_from_env();
     ms_model *m = NULL;
-    int ec = run_batch_on(&c, ss, &b, fault, &m);
+    int ec = run_batch_on(&c, ss, &b, fault, &m, NULL, NULL);
     ms_model_free(m);
     ms_session_free(ss);
     ms_mpi_keep_free(c.keep);
@@ -173,10 +180,17 @@ int ms_mpi_serve(MPI_Comm comm, double rtol)
         free(frame);
         frame = NULL;
         ms_session_set_pipe_in(ss, in);
-        if (ec < 0) ec = run_batch_on(&c, ss, &b, fault, &cur);
+        char *stx = NULL; /* `--summary -`: rank 0's summary text, sent first (a failed call's too) */
+        size_t sl = 0;
+        if (ec < 0) ec = run_batch_on(&c, ss, &b, fault, &cur, &stx, &sl);
         else if (c.rank == 0) fprintf(stderr, "mechsim serve: %s\n", cm_error_msg());
         ms_session_set_pipe_in(ss, NULL);
         ex_xblock_free(in);
+        {
+            int wr = stx && out ? ex_serve_summary_write(out, stx, sl) : CM_OK;
+            if (cm_mpi_agree(comm, wr) != CM_OK && !ec) ec = 1;
+        }
+        free(stx);
         /* `export -`: rank 0's block goes before the reply; its status agreed */
         ex_xblock *xo = ms_session_take_pipe_out(ss);
         int sent = 0;

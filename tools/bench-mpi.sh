@@ -16,7 +16,9 @@
 # BENCH_MPI_CALLGRIND=N (e.g. 24): instead, both scenes at N^3 under callgrind on 1 and 2
 # ranks: the instructions of each rank without MPI's progress loop (opal_progress: a waiting
 # rank's polling) and the 1 -> 2 ratio of the busiest, which the machine's load does not
-# move (docs/scaling.md 3; ~3 min a run at N = 24).
+# move (docs/scaling.md 3; ~3 min a run at N = 24). Every 1 -> 2 row gives Amdahl's serial
+# fraction s = 2 T2 / T1 - 1 (T = s + (1 - s) / N): the share of the 1-rank work that did
+# not halve (replicated work, waiting, extra iterations); 1.6x needs s <= 0.25.
 # BENCH_MPI_OPTS: PETSc options for every run (e.g.
 # "-pc_gamg_agg_nsmooths 1" for smoothed aggregation). OpenMPI's ranks yield the core while
 # they wait in a collective (mpi_yield_when_idle): on a shared machine a rank that spins
@@ -65,8 +67,8 @@ cg_report() {  # cg_report PROG SCENE ARGS...
     cg_run "$prog" "$scene" 1 "$@" > "$TMP/cg1" || exit 1
     cg_run "$prog" "$scene" 2 "$@" > "$TMP/cg2" || exit 1
     awk -v p="$prog" 'FNR == NR { one = $2; next } { r[$1] = $2; w[$1] = $3; if ($2 > b) b = $2 }
-        END { printf "   %s: instructions 1 rank %.3e; 2 ranks %.3e, %.3e (polling %.2e, %.2e); 1 -> 2 (busiest) %.2fx\n",
-                     p, one, r[0], r[1], w[0], w[1], one / b }' "$TMP/cg1" "$TMP/cg2"
+        END { printf "   %s: instructions 1 rank %.3e; 2 ranks %.3e, %.3e (polling %.2e, %.2e); 1 -> 2 (busiest) %.2fx; Amdahl serial fraction %.3f\n",
+                     p, one, r[0], r[1], w[0], w[1], one / b, 2 * b / one - 1 }' "$TMP/cg1" "$TMP/cg2"
 }
 
 if want mechsim; then
@@ -136,7 +138,7 @@ done
 awk -v z=$zones '
     { if (!($1 in w) || $2 < w[$1]) w[$1] = $2; if (!($1 in c) || $3 < c[$1]) { c[$1] = $3; ig[$1] = $4; su[$1] = $5; ks[$1] = $6 } }
     END {
-        printf "   speed-up 1 -> 2 ranks: wall %.2fx (best of each), CPU of the busiest rank %.2fx (target >= 1.6)\n", w[1] / w[2], c[1] / c[2]
+        printf "   speed-up 1 -> 2 ranks: wall %.2fx (best of each), CPU of the busiest rank %.2fx (target >= 1.6); Amdahl serial fraction (CPU) %.3f\n", w[1] / w[2], c[1] / c[2], 2 * c[2] / c[1] - 1
         printf "   per zone on 1 rank (CPU): element integration + MatSetValues %.1f us (all assemblies), PC set-up %.1f us, Krylov %.1f us, whole run %.1f us\n",
                1e6 * ig[1] / z, 1e6 * su[1] / z, 1e6 * ks[1] / z, 1e6 * c[1] / z
     }' "$TMP/rows"
@@ -215,8 +217,8 @@ dp=$(grep '/pressure_gas:' "$TMP/fdiff" | sed -n 's/.*max rel diff \([-0-9.eE+]*
 awk -v z=$cells -v dr="${dr:-0 (identical)}, gas pressure ${dp:-0}" '
     { if (!($1 in w) || $2 < w[$1]) w[$1] = $2; if (!($1 in c) || $3 < c[$1]) { c[$1] = $3; jc[$1] = $4; su[$1] = $5; ks[$1] = $6; rs[$1] = $7 } }
     END {
-        printf "   speed-up 1 -> 2 ranks: wall %.2fx (best of each), CPU of the busiest rank %.2fx (target >= 1.6); Jacobian %.2fx, ILU set-up %.2fx, GMRES %.2fx\n",
-               w[1] / w[2], c[1] / c[2], jc[1] / jc[2], su[1] / su[2], ks[1] / ks[2]
+        printf "   speed-up 1 -> 2 ranks: wall %.2fx (best of each), CPU of the busiest rank %.2fx (target >= 1.6); Jacobian %.2fx, ILU set-up %.2fx, GMRES %.2fx; Amdahl serial fraction (CPU) %.3f\n",
+               w[1] / w[2], c[1] / c[2], jc[1] / jc[2], su[1] / su[2], ks[1] / ks[2], 2 * c[2] / c[1] - 1
         printf "   1 vs 2 ranks: largest relative difference of any field %s; memory %.1f KB a cell on 1 rank, %.1f KB an owned cell on 2 (largest rank)\n",
                dr, 1024 * rs[1] / z, 1024 * rs[2] / (z / 2)
         printf "   per cell on 1 rank (CPU): Jacobian %.2f us (all iterations), ILU set-up %.2f us, GMRES %.2f us, whole run %.1f us\n",

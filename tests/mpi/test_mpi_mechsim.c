@@ -227,19 +227,64 @@ TEST(mpi_refuses_bad_input_with_exit_2)
     ec = t_run(out, sizeof out, "%s -n 2 %s/mechsim run %s --out %s/t", mpx, mpi_bin(), path, d);
     CHECK_INT(ec, 2);
     CHECK_HAS(out, "fewer zone layers than the 2 ranks");
-    /* `--summary -` (the serial serve's summary on the reply channel) is refused by both MPI
-     * workers, not written to a file named "-" */
-    char bin[4096], scene[4096];
+    /* `--summary -` of `mechsim batch` (no reply channel) is refused, not written to a
+     * file named "-" (the serve loops send it on the channel: mpi_serve_summaries_on_the_channel;
+     * batch's arguments end at the first PETSc option, "-", so --summary has no PATH) */
+    char bin[4096];
     CHECK_MSG(realpath(mpi_bin(), bin) != NULL, "%s not found", mpi_bin());
-    CHECK_MSG(realpath("cases/cp-terzaghi.ini", scene) != NULL, "cases/cp-terzaghi.ini not found from the test's folder");
-    ec = t_run(out, sizeof out, "cd %s && printf 'batch none.ini --summary -\\n' | %s -n 1 %s/mechsim serve", d, mpx,
-               bin);
-    CHECK_HAS(out, "error 2 --summary -: the MPI flavour of mechsim writes summaries as files");
-    ec = t_run(out, sizeof out, "cd %s && printf -- '--to 10 --save s.h5 --summary -\\n' | %s -n 1 %s/flowsim serve %s",
-               d, mpx, bin, scene);
-    CHECK_HAS(out, "error 2 --summary -: the MPI flavour of flowsim writes summaries as files");
+    ec = t_run(out, sizeof out, "cd %s && %s -n 1 %s/mechsim batch none.ini --summary -", d, mpx, bin);
+    CHECK_INT(ec, 2);
+    CHECK_HAS(out, "--summary needs PATH");
     snprintf(path, sizeof path, "%s/-", d);
     CHECK_MSG(access(path, F_OK) != 0, "a file named '-' was written in %s", d);
+}
+
+/* `--summary -` on the MPI serve loops (exchange/cmdline.h: `summary LEN` and the text
+ * before the reply, rank 0's; flowsim/mpi_serve.c, mechsim/mpi_serve.c), so the coupler
+ * takes the MPI workers' summaries on the channel as the serial ones'. Oracle: the same
+ * call with `--summary PATH` (the file the serial schema writes): the text on the channel
+ * must parse with the same steps, Newton iterations and end time (10 s, the call's --to:
+ * exact), and a failed batch's summary must come first on the channel, status "failed". */
+TEST(mpi_serve_summaries_on_the_channel)
+{
+    const char *mpx = mpiexec();
+    if (!*mpx) return;
+    const char *d = t_tmpdir();
+    char out[8192], bin[4096], scene[4096], path[1200], file[1200];
+    CHECK_MSG(realpath(mpi_bin(), bin) != NULL, "%s not found", mpi_bin());
+    CHECK_MSG(realpath("cases/cp-terzaghi.ini", scene) != NULL, "cases/cp-terzaghi.ini not found from the test's folder");
+    /* two calls from the initial state: the first to the channel, the second to a file */
+    int ec = t_run(out, sizeof out, "cd %s && printf -- '--to 10 --save s1.h5 --summary -\\n--to 10 --save s2.h5 "
+                   "--summary f.json\\n' | %s -n 2 %s/flowsim serve %s > chan.txt && "
+                   "{ read l; head -c \"${l#summary }\" > c.json; read r; echo \"$l | $r\"; } < chan.txt",
+                   d, mpx, bin, scene);
+    CHECK_MSG(ec == 0, "flowsim serve on 2 ranks: exit %d\n%s", ec, out);
+    CHECK_HAS(out, "summary ");
+    CHECK_HAS(out, "| ok");
+    snprintf(path, sizeof path, "%s/c.json", d);
+    snprintf(file, sizeof file, "%s/f.json", d);
+    CHECK_ABS(t_json_num(path, "time_s"), 10.0, 1e-9);
+    CHECK_ABS(t_json_num(path, "steps"), t_json_num(file, "steps"), 0.5);
+    CHECK_ABS(t_json_num(path, "newton_iterations"), t_json_num(file, "newton_iterations"), 0.5);
+    CHECK_MSG(t_json_num(path, "steps") >= 1, "no step in the channel's summary");
+    t_info("flowsim serve, 2 ranks: channel summary %g steps, %g Newton; file %g, %g", t_json_num(path, "steps"),
+           t_json_num(path, "newton_iterations"), t_json_num(file, "steps"), t_json_num(file, "newton_iterations"));
+    snprintf(path, sizeof path, "%s/-", d);
+    CHECK_MSG(access(path, F_OK) != 0, "a file named '-' was written in %s", d);
+    /* mechsim serve: a failed batch's summary first, then the serial worker's reply */
+    char sout[8192], sbin[4096];
+    CHECK_MSG(realpath(t_bin(), sbin) != NULL, "%s not found", t_bin());
+    t_run(sout, sizeof sout, "cd %s && printf 'batch none.ini --summary -\\n' | %s/mechsim serve 2> /dev/null | "
+          "grep -a '^error' | tr -d '\\n'", d, sbin);
+    CHECK_HAS(sout, "error 1 cannot open none.ini");
+    ec = t_run(out, sizeof out, "cd %s && printf 'batch none.ini --summary -\\n' | %s -n 2 %s/mechsim serve > m.txt; "
+               "{ read l; head -c \"${l#summary }\" > m.json; read r; echo \"$l | $r\"; } < m.txt", d, mpx, bin);
+    CHECK_HAS(out, "summary ");
+    CHECK_HAS(out, sout);
+    snprintf(path, sizeof path, "%s/m.json", d);
+    CHECK_MSG(t_json_str(path, "status") && !strcmp(t_json_str(path, "status"), "failed"), "status of %s", path);
+    CHECK_MSG(t_json_str(path, "message") && t_contains(t_json_str(path, "message"), "none.ini"),
+              "the failed batch's summary does not name none.ini");
 }
 
 TEST(mpi_mohr_coulomb_yielding_around_an_inclusion_matches_serial)
