@@ -222,7 +222,13 @@ TEST(fs_scene_walk_absurd_values_refused)
     char cmd[1200];
     snprintf(cmd, sizeof cmd, "find cases -maxdepth 1 -type f ! -name '*.ini' -exec cp {} '%s/' ';'", t_tmpdir());
     CHECK_INT(t_run(NULL, 0, "%s", cmd), 0);
-    for (size_t i = 0; i < g.gl_pathc; i++) walk_case(g.gl_pathv[i], &wc);
+    for (size_t i = 0; i < g.gl_pathc; i++) {
+        /* cases/field-3d.ini is cases/field-3d-coarse.ini's keys on 25 x the cells (252 000):
+         * its walk would build that model once a (key, value) pair (an hour here); its keys
+         * are walked in the coarse scene's */
+        if (!strcmp(g.gl_pathv[i], "cases/field-3d.ini")) continue;
+        walk_case(g.gl_pathv[i], &wc);
+    }
     t_info("%zu cases, %d distinct numeric keys walked: %d (line, value) cases refused with the key named, %d accepted, "
            "%d refused otherwise; keys accepting +-1e308: %d, 1e-300 (0 refused): %d, nan/inf: %d",
            g.gl_pathc, wc.walked.n, wc.pairs_refused, wc.pairs_accepted, wc.pairs_other, wc.big.n,
