@@ -44,6 +44,10 @@
 #define FS_ETA_MAX 1e-4
 #define INC_P 1e-10  /* relative pressure increment of the numerical Jacobian: well below UPW_PA */
 
+/* The secondaries flux() reads, as one vector: their changes under each PV increment of a
+ * cell (fs_sim.c jacobian) are what the chain rule of flux_jac needs. */
+enum { FI_PA, FI_PG, FI_SA, FI_SG, FI_RA, FI_RG, FI_LA, FI_LG, FI_XA, FI_YG, FI_XS, FI_HA, FI_HG, FI_T, FI_CD, FI_KF, FI_N };
+
 typedef struct { int conn; int other; int is_c1; } adj_t;
 
 struct fs_sim {
@@ -105,6 +109,8 @@ struct fs_sim {
     fs_sec_memo *memo;
     int amg_reuse;            /* set-ups of a step that may reuse its first AMG hierarchy */
     double eta_max;           /* inexact Newton: largest linear forcing term (0: every solve to the solver's 1e-10) */
+    double *dsec;             /* jacobian: each cell's secondaries' changes per unit PV increment (n q FI_N) */
+    int jac_flux_fd;          /* HBSIM_JAC_FLUX_FD=1: flux derivatives by differences (jacobian) */
 };
 
 const fs_model *fs_sim_model(const fs_sim *s) { return s->m; }
@@ -138,7 +144,7 @@ void fs_sim_free(fs_sim *s)
     free(s->well_msum);
     free(s->src_q); free(s->src_h);
     free(s->cb_ptr); free(s->cb); free(s->cs_ptr); free(s->cs);
-    free(s->loc0); free(s->flx0); free(s->memo);
+    free(s->loc0); free(s->flx0); free(s->memo); free(s->dsec);
     free(s->slot_d); free(s->slot_12); free(s->slot_21); free(s->R); free(s->dx); free(s->flips);
     free(s);
 }
@@ -168,7 +174,8 @@ static int build_matrix(fs_sim *s)
     s->slot_d = malloc(sizeof(long) * (size_t)(n * q * q));
     s->slot_12 = malloc(sizeof(long) * (size_t)(nc * q * q + 1));
     s->slot_21 = malloc(sizeof(long) * (size_t)(nc * q * q + 1));
-    if (!s->slot_d || !s->slot_12 || !s->slot_21) CM_FAIL(CM_ERR_NOMEM, "out of memory");
+    s->dsec = malloc(sizeof(double) * (size_t)n * q * FI_N);
+    if (!s->slot_d || !s->slot_12 || !s->slot_21 || !s->dsec) CM_FAIL(CM_ERR_NOMEM, "out of memory");
     for (int i = 0; i < n; i++)
         for (int a = 0; a < q; a++)
             for (int b = 0; b < q; b++)
@@ -349,6 +356,7 @@ static int sim_create(const fs_model *m, int with_linear, fs_sim **out)
     if (s->amg_reuse < 0) s->amg_reuse = 0;
     s->eta_max = getenv("HBSIM_NEWTON_FORCING") ? atof(getenv("HBSIM_NEWTON_FORCING")) : FS_ETA_MAX;
     if (!(s->eta_max > 0 && s->eta_max < 1)) s->eta_max = 0;
+    s->jac_flux_fd = getenv("HBSIM_JAC_FLUX_FD") && atoi(getenv("HBSIM_JAC_FLUX_FD")) == 1;
     *out = s;
     return CM_OK;
 }
@@ -380,6 +388,7 @@ int fs_sim_reset(fs_sim *s, const fs_sim *p)
     OWN(loc0, (size_t)n * NA); OWN(flx0, (size_t)(p->n_conn + 1) * NA); OWN(memo, n);
 #undef OWN
     s->bsec_off = own.bsec_off; s->adj_ptr = own.adj_ptr; s->adj = own.adj;
+    s->dsec = own.dsec; /* scratch of jacobian(), rewritten before it is read */
     s->J = own.J; s->slot_d = own.slot_d; s->slot_12 = own.slot_12; s->slot_21 = own.slot_21;
     s->cb_ptr = own.cb_ptr; s->cb = own.cb; s->cs_ptr = own.cs_ptr; s->cs = own.cs;
     s->ls_pidx = own.ls_pidx; s->ls_dpdx = own.ls_dpdx;
@@ -840,21 +849,175 @@ static double increment(const fs_model *m, int st, int j, double x, const fs_sec
     return x > 0.5 ? -1e-8 : 1e-8;
 }
 
-/* The numerical Jacobian at the iterate of the last residual() (its local terms and fluxes
- * are the unperturbed values: computing them again here was 1 / (neq + 1) of the flux and
- * local-term work): one perturbed state of each cell per primary variable, used by the
- * cell's local terms and by every one of its connections. */
+
+/* ---- the Jacobian's flux derivatives ------------------------------------------------ */
+
+/* flux_fields: the vector of the secondaries flux() reads (FI_* above) */
+
+static void flux_fields(const fs_sec *v, double *f)
+{
+    f[FI_PA] = v->p_a; f[FI_PG] = v->p_g; f[FI_SA] = v->s[FS_A]; f[FI_SG] = v->s[FS_G];
+    f[FI_RA] = v->rho[FS_A]; f[FI_RG] = v->rho[FS_G]; f[FI_LA] = v->lam[FS_A]; f[FI_LG] = v->lam[FS_G];
+    f[FI_XA] = v->x_ma; f[FI_YG] = v->y_mg; f[FI_XS] = v->x_s; f[FI_HA] = v->h[FS_A]; f[FI_HG] = v->h[FS_G];
+    f[FI_T] = v->t; f[FI_CD] = v->cond; f[FI_KF] = v->kfac;
+}
+
+/* The derivatives of conn_flux(e, a, b) by the PVs of its two cells: Ja[k * q + j] =
+ * dF_k / dx_j of c1, Jb of c2, by the chain rule through the secondaries, whose changes per
+ * unit PV increment are dA[j * FI_N + f] (c1) and dB (c2): the one-sided differences of
+ * jacobian's perturbed states. Term for term the derivative of flux() above (forward mode,
+ * one derivative slot per PV of either cell: 0..q-1 c1's, q..2q-1 c2's). Why: the difference
+ * of a full flux evaluation per perturbed state was 2q conn_flux calls a connection, 32 % of
+ * the Jacobian of bench-3d-30 (callgrind); the derivative of the smoothed upstream weight is
+ * exact here, where the one-sided difference of a 1e-10 P increment saw it to ~1e-3 Pa /
+ * UPW_PA. Tested against central differences of the residual (tests/flowsim/test_fs_jacobian.c). */
+static inline __attribute__((always_inline)) void flux_jac_q(const fs_sim *s, int e, const fs_sec *a, const fs_sec *b,
+                                                             const double *dA, const double *dB, double *Ja, double *Jb,
+                                                             const int q)
+{
+    const fs_model *m = s->m;
+    const cm_conn *cn = &s->conn[e];
+    const int nd = 2 * q;
+    enum { ND = 2 * NA };
+    double dF[NA][ND];
+    memset(dF, 0, sizeof dF);
+    const double da = cn->d1_m, db = cn->d2_m, D = da + db, area = cn->area_m2;
+    const double k1 = s->cr[cn->c1].mat->k_m2[cn->axis], k2 = s->cr[cn->c2].mat->k_m2[cn->axis];
+    const double ka = k1 * a->kfac, kb = k2 * b->kfac;
+    const double kh = D / (da / ka + (db > 0 ? db / kb : 0.0));
+    for (int p = 0; p < 2 && kh > 0; p++) {
+        const int ip = p == 0 ? FI_PA : FI_PG, is = p == 0 ? FI_SA : FI_SG, ir = FI_RA + p, il = FI_LA + p;
+        const int ix = p == 0 ? FI_XA : FI_YG, ih = FI_HA + p;
+        const double lam_a = a->lam[p], lam_b = b->lam[p];
+        int moves = lam_a > 0 || lam_b > 0; /* flux() skips the phase: its derivative too, unless a mobility moves */
+        for (int j = 0; j < q && !moves; j++) moves = dA[j * FI_N + il] != 0 || dB[j * FI_N + il] != 0;
+        if (!moves) continue;
+        double dkh[ND], drho[ND], ddphi[ND], dwa[ND], dla[ND], dlb[ND], dc[ND];
+        const double kk = kh * kh / D;
+        for (int j = 0; j < q; j++) {
+            dkh[j] = kk * da / (ka * ka) * k1 * dA[j * FI_N + FI_KF];
+            dkh[q + j] = db > 0 ? kk * db / (kb * kb) * k2 * dB[j * FI_N + FI_KF] : 0.0;
+        }
+        const double sa = a->s[p] > 0 ? a->s[p] : 0, sb = b->s[p] > 0 ? b->s[p] : 0, S = sa + sb;
+        double rho;
+        if (S > 0) {
+            rho = (sa * a->rho[p] + sb * b->rho[p]) / S;
+            const double fa = a->s[p] > 0 ? (a->rho[p] - rho) / S : 0, fb = b->s[p] > 0 ? (b->rho[p] - rho) / S : 0;
+            for (int j = 0; j < q; j++) {
+                drho[j] = sa / S * dA[j * FI_N + ir] + fa * dA[j * FI_N + is];
+                drho[q + j] = sb / S * dB[j * FI_N + ir] + fb * dB[j * FI_N + is];
+            }
+        } else {
+            rho = 0.5 * (a->rho[p] + b->rho[p]);
+            for (int j = 0; j < q; j++) { drho[j] = 0.5 * dA[j * FI_N + ir]; drho[q + j] = 0.5 * dB[j * FI_N + ir]; }
+        }
+        const double gcd = m->gravity * cn->cos_up * D;
+        const double dphi = (p == 0 ? b->p_a - a->p_a : b->p_g - a->p_g) + rho * gcd;
+        for (int j = 0; j < q; j++) {
+            ddphi[j] = -dA[j * FI_N + ip] + gcd * drho[j];
+            ddphi[q + j] = dB[j * FI_N + ip] + gcd * drho[q + j];
+        }
+        /* fs_upstream_weight and its derivative: u = UPW_PA_MIN + (UPW_PA - UPW_PA_MIN) both */
+        const double ls = lam_a + lam_b;
+        const double both = ls > 0 ? 4.0 * lam_a * lam_b / (ls * ls) : 0.0;
+        const double u = UPW_PA_MIN + (UPW_PA - UPW_PA_MIN) * both;
+        const double ba = ls > 0 ? 4.0 * lam_b * (lam_b - lam_a) / (ls * ls * ls) : 0.0;
+        const double bb = ls > 0 ? 4.0 * lam_a * (lam_a - lam_b) / (ls * ls * ls) : 0.0;
+        const double th = tanh(dphi / u), wa = 0.5 * (1.0 - th), wb = 1.0 - wa;
+        const double gz = -0.5 * (1.0 - th * th) / u, gu = -gz * dphi / u * (UPW_PA - UPW_PA_MIN);
+        for (int j = 0; j < q; j++) {
+            dwa[j] = gz * ddphi[j] + gu * ba * dA[j * FI_N + il];
+            dwa[q + j] = gz * ddphi[q + j] + gu * bb * dB[j * FI_N + il];
+        }
+        const double la = lam_a * wa, lb = lam_b * wb;
+        for (int j = 0; j < q; j++) {
+            dla[j] = wa * dA[j * FI_N + il] + lam_a * dwa[j];
+            dla[q + j] = lam_a * dwa[q + j];
+            dlb[j] = -lam_b * dwa[j];
+            dlb[q + j] = wb * dB[j * FI_N + il] - lam_b * dwa[q + j];
+        }
+        const double c = -kh * area * dphi / D;
+        for (int d = 0; d < nd; d++) dc[d] = -area / D * (dkh[d] * dphi + kh * ddphi[d]);
+        /* F_k += c (la Y_a + lb Y_b) for each equation's Y (flux()) */
+        const double xa = p == 0 ? a->x_ma : a->y_mg, xb = p == 0 ? b->x_ma : b->y_mg;
+        const double ssa = p == 0 ? a->x_s : 0, ssb = p == 0 ? b->x_s : 0;
+        const int nk = 2 + (m->salt ? 1 : 0) + (m->heat ? 1 : 0);
+        for (int t = 0; t < nk; t++) {
+            int k;
+            double ya, yb;
+            double dya[NA], dyb[NA];
+            if (t == 0) {
+                k = FS_EQ_W; ya = 1 - xa - ssa; yb = 1 - xb - ssb;
+                for (int j = 0; j < q; j++) {
+                    dya[j] = -dA[j * FI_N + ix] - (p == 0 ? dA[j * FI_N + FI_XS] : 0);
+                    dyb[j] = -dB[j * FI_N + ix] - (p == 0 ? dB[j * FI_N + FI_XS] : 0);
+                }
+            } else if (t == 1) {
+                k = FS_EQ_M; ya = xa; yb = xb;
+                for (int j = 0; j < q; j++) { dya[j] = dA[j * FI_N + ix]; dyb[j] = dB[j * FI_N + ix]; }
+            } else if (t == 2 && m->salt) {
+                k = m->eq_s; ya = ssa; yb = ssb;
+                for (int j = 0; j < q; j++) { dya[j] = p == 0 ? dA[j * FI_N + FI_XS] : 0; dyb[j] = p == 0 ? dB[j * FI_N + FI_XS] : 0; }
+            } else {
+                k = m->eq_e; ya = a->h[p]; yb = b->h[p];
+                for (int j = 0; j < q; j++) { dya[j] = dA[j * FI_N + ih]; dyb[j] = dB[j * FI_N + ih]; }
+            }
+            const double A = la * ya + lb * yb;
+            for (int j = 0; j < q; j++) {
+                dF[k][j] += dc[j] * A + c * (dla[j] * ya + la * dya[j] + dlb[j] * yb);
+                dF[k][q + j] += dc[q + j] * A + c * (dla[q + j] * ya + dlb[q + j] * yb + lb * dyb[j]);
+            }
+        }
+    }
+    if (m->heat) { /* conduction: F_e += -lh A (T_b - T_a) / D */
+        const double lh = D / (da / a->cond + (db > 0 ? db / b->cond : 0.0)), dT = b->t - a->t, kk = lh * lh / D;
+        for (int j = 0; j < q; j++) {
+            const double dla_ = kk * da / (a->cond * a->cond) * dA[j * FI_N + FI_CD];
+            const double dlb_ = db > 0 ? kk * db / (b->cond * b->cond) * dB[j * FI_N + FI_CD] : 0.0;
+            dF[m->eq_e][j] += -area / D * (dla_ * dT - lh * dA[j * FI_N + FI_T]);
+            dF[m->eq_e][q + j] += -area / D * (dlb_ * dT + lh * dB[j * FI_N + FI_T]);
+        }
+    }
+    for (int k = 0; k < q; k++)
+        for (int j = 0; j < q; j++) { Ja[k * q + j] = dF[k][j]; Jb[k * q + j] = dF[k][q + j]; }
+}
+
+/* flux_jac_q with the usual equation counts as constants (its loops unrolled: the generic
+ * loops were 2.2e3 instructions a connection on bench-3d-30, callgrind) */
+static void flux_jac(const fs_sim *s, int e, const fs_sec *a, const fs_sec *b, const double *dA, const double *dB,
+                     double *Ja, double *Jb)
+{
+    switch (s->neq) {
+    case 3: flux_jac_q(s, e, a, b, dA, dB, Ja, Jb, 3); break;
+    case 2: flux_jac_q(s, e, a, b, dA, dB, Ja, Jb, 2); break;
+    default: flux_jac_q(s, e, a, b, dA, dB, Ja, Jb, s->neq); break;
+    }
+}
+
+/* The Jacobian at the iterate of the last residual() (its local terms and fluxes are the
+ * unperturbed values: computing them again here was 1 / (neq + 1) of the flux and
+ * local-term work): one perturbed state of each cell per primary variable, whose one-sided
+ * differences give the cell's local terms' column and its secondaries' changes (dsec);
+ * each connection's flux derivatives are then flux_jac's, by the chain rule through those
+ * changes (HBSIM_JAC_FLUX_FD=1: the one-sided difference of a full flux evaluation per
+ * perturbed state instead, as before). */
 static int jacobian(fs_sim *s)
 {
     const int q = s->neq;
     double *val = cm_sparse_values(s->J);
     cm_sparse_zero(s->J);
-    double R1[NA], F1[NA];
+    double R1[NA], F1[NA], f0[FI_N], f1[FI_N];
     fs_sec pert;
     const unsigned char *fx = s->m->cell_fixed;
+    const int fd_flux = s->jac_flux_fd;
     for (int c = 0; c < s->n; c++) {
-        if (fx && fx[c]) continue; /* held: its columns multiply dx = 0 */
+        double *dsec = &s->dsec[(size_t)c * q * FI_N];
+        if (fx && fx[c]) { /* held: its columns multiply dx = 0 */
+            memset(dsec, 0, sizeof(double) * (size_t)q * FI_N);
+            continue;
+        }
         const double *R0 = &s->loc0[NA * c];
+        if (!fd_flux) flux_fields(&s->sec[c], f0);
         for (int j = 0; j < q; j++) {
             double xs[NV];
             memcpy(xs, &s->x[NV * c], sizeof xs);
@@ -869,6 +1032,11 @@ static int jacobian(fs_sim *s)
             }
             local_terms(s, c, &pert, R1);
             for (int k = 0; k < q; k++) val[s->slot_d[(c * q + k) * q + j]] += (R1[k] - R0[k]) / h;
+            if (!fd_flux) {
+                flux_fields(&pert, f1);
+                for (int f = 0; f < FI_N; f++) dsec[j * FI_N + f] = (f1[f] - f0[f]) / h;
+                continue;
+            }
             for (int a = s->adj_ptr[c]; a < s->adj_ptr[c + 1]; a++) {
                 const adj_t *ad = &s->adj[a];
                 int e = ad->conn, o = ad->other;
@@ -885,6 +1053,28 @@ static int jacobian(fs_sim *s)
                 }
             }
         }
+    }
+    for (int e = 0; !fd_flux && e < s->n_conn; e++) {
+        const int a = s->conn[e].c1, b = s->conn[e].c2;
+        const int ha = !fx || !fx[a], hb = !fx || !fx[b];
+        if (!ha && !hb) continue;
+        double Ja[NA * NA], Jb[NA * NA];
+        flux_jac(s, e, &s->sec[a], &s->sec[b], &s->dsec[(size_t)a * q * FI_N], &s->dsec[(size_t)b * q * FI_N], Ja, Jb);
+        /* R_a += dt F, R_b -= dt F */
+        for (int k = 0; k < q; k++)
+            for (int j = 0; j < q; j++) {
+                const long o = (long)(e * q + k) * q + j;
+                if (ha) {
+                    const double d = s->dt * Ja[k * q + j];
+                    val[s->slot_d[(a * q + k) * q + j]] += d;
+                    val[s->slot_21[o]] -= d;
+                }
+                if (hb) {
+                    const double d = s->dt * Jb[k * q + j];
+                    val[s->slot_12[o]] += d;
+                    val[s->slot_d[(b * q + k) * q + j]] -= d;
+                }
+            }
     }
     fixed_rows(s);
     return CM_OK;
@@ -1259,8 +1449,8 @@ void fs_sim_part_drop_linear(fs_sim *s)
 {
     cm_linsolver_free(s->ls);
     cm_sparse_free(s->J);
-    free(s->slot_d); free(s->slot_12); free(s->slot_21);
-    s->ls = NULL; s->J = NULL; s->slot_d = s->slot_12 = s->slot_21 = NULL;
+    free(s->slot_d); free(s->slot_12); free(s->slot_21); free(s->dsec);
+    s->ls = NULL; s->J = NULL; s->slot_d = s->slot_12 = s->slot_21 = NULL; s->dsec = NULL;
 }
 
 /* ---- wells and sources for the MPI flavour (fs_sim_parts.h) ------------------------- */

@@ -19,16 +19,8 @@
 
 #define NC 7
 
-TEST(fs_jacobian_matches_central_differences)
+static void jacobian_against_central_differences(const char *text)
 {
-    static const char *const text =
-        "[run]\nname = jac\nt_end_s = 1000\ndt_init_s = 100\n"
-        "[mesh]\nnx = 7\nny = 1\nnz = 1\ndx_m = 1\ndy_m = 1\ndz_m = 1\n"
-        "[physics]\nheat = true\nhydrate = equilibrium\n"
-        "[material SAND]\nporosity = 0.3\npermeability_m2 = 1e-13\npore_compressibility_1_pa = 1e-9\n"
-        "relperm = power\nrelperm_n = 3\nsaturation_basis = fluid\n"
-        "[initial]\nstate = AqH\npressure_pa = 8e6\ntemperature_degC = 12\nsat_hydrate = 0.3\n"
-        "[boundary WELL]\nface = xmin\nstate = Aqu\npressure_pa = 4e6\ntemperature_degC = 12\n";
     char path[1100];
     snprintf(path, sizeof path, "%s/jac.ini", t_tmpdir());
     t_write_text(path, text);
@@ -104,9 +96,16 @@ TEST(fs_jacobian_matches_central_differences)
                 for (int r = 0; r < n; r++) (pass ? fd2 : fd)[r] = (rp[r] - rm[r]) / (2 * hh);
             }
             *xj = x0;
-            double colmax = 0;
-            for (int r = 0; r < n; r++) colmax = fmax(colmax, fabs(fd[r]));
-            CHECK(colmax > 0);
+            /* the column's largest entry, in its own cell's rows (accumulation and flux
+             * derivatives) and in the other cells' rows (flux derivatives alone: the
+             * connection terms get a tolerance of their own size, not the accumulation's) */
+            double colmax_own = 0, colmax_other = 0;
+            for (int r = 0; r < n; r++) {
+                double *cm = r / q == c ? &colmax_own : &colmax_other;
+                *cm = fmax(*cm, fabs(fd[r]));
+            }
+            CHECK(colmax_own > 0);
+            if (colmax_other == 0) colmax_other = colmax_own; /* no flux depends on this PV here */
             for (int r = 0; r < n; r++) {
                 /* Tolerance: the Jacobian's one-sided differences (increments 1e-10 P, 1e-8 of a
                  * saturation or T) carry a truncation error h |R''| / 2 and round-off
@@ -114,6 +113,7 @@ TEST(fs_jacobian_matches_central_differences)
                  * these increments (|R| ~ 1e3 kg, 1e8 J a cell); 1e-3 of it, plus four times the
                  * oracle's own error estimate |fd(h) - fd(2h)|, leaves a margin without
                  * hiding a wrong term (a missing flux or accumulation term is O(1) of it). */
+                const double colmax = r / q == c ? colmax_own : colmax_other;
                 double err = fabs(Jd[r * n + col] - fd[r]);
                 double tol = 1e-3 * colmax + 4 * fabs(fd[r] - fd2[r]);
                 double rel = err / colmax;
@@ -130,4 +130,35 @@ TEST(fs_jacobian_matches_central_differences)
     fs_sim_free(s);
     fs_model_free(m);
     cm_scene_free(sc);
+}
+
+TEST(fs_jacobian_matches_central_differences)
+{
+    jacobian_against_central_differences(
+        "[run]\nname = jac\nt_end_s = 1000\ndt_init_s = 100\n"
+        "[mesh]\nnx = 7\nny = 1\nnz = 1\ndx_m = 1\ndy_m = 1\ndz_m = 1\n"
+        "[physics]\nheat = true\nhydrate = equilibrium\n"
+        "[material SAND]\nporosity = 0.3\npermeability_m2 = 1e-13\npore_compressibility_1_pa = 1e-9\n"
+        "relperm = power\nrelperm_n = 3\nsaturation_basis = fluid\n"
+        "[initial]\nstate = AqH\npressure_pa = 8e6\ntemperature_degC = 12\nsat_hydrate = 0.3\n"
+        "[boundary WELL]\nface = xmin\nstate = Aqu\npressure_pa = 4e6\ntemperature_degC = 12\n");
+}
+
+/* The same states in a vertical column (gravity in every connection's potential, so the
+ * mixed phase densities of flux() enter the derivative), graded cells (unequal distances to
+ * the faces), van Genuchten capillary pressure (P_A moves with the saturations) and the
+ * power-law permeability reduction (each cell's k moves with S_H: the harmonic mean's
+ * derivative): every term of fs_sim.c flux_jac's chain rule is exercised. */
+TEST(fs_jacobian_matches_central_differences_column)
+{
+    jacobian_against_central_differences(
+        "[run]\nname = jac\nt_end_s = 1000\ndt_init_s = 100\n"
+        "[mesh]\nnx = 1\nny = 1\nnz = 7\ndx_m = 1\ndy_m = 1\ndz_m = 0.5 0.7 1 1.3 1 0.8 0.6\n"
+        "[physics]\nheat = true\nhydrate = equilibrium\n"
+        "[material SAND]\nporosity = 0.3\npermeability_m2 = 1e-13\npore_compressibility_1_pa = 1e-9\n"
+        "relperm = power\nrelperm_n = 3\nsaturation_basis = fluid\n"
+        "capillary = vangenuchten\nvg_alpha_1_pa = 1e-4\nvg_m = 0.45\nvg_s_lr = 0.1\n"
+        "perm_reduction = power\nperm_reduction_n = 3\n"
+        "[initial]\nstate = AqH\npressure_pa = 8e6\ntemperature_degC = 12\nsat_hydrate = 0.3\n"
+        "[boundary WELL]\nface = zmin\nstate = Aqu\npressure_pa = 4e6\ntemperature_degC = 12\n");
 }
