@@ -48,6 +48,8 @@ struct cm_linsolver {
     long nnzb;                /* blocks */
     int *bptr, *bcol, *bdiag; /* block CSR: row pointers, block columns (sorted), diagonal */
     long *slot2b;             /* CSC slot -> index into the block values */
+    unsigned char *rin;       /* CSC slot -> its row's place in its block (row % nb; nb <= 16) */
+    int as_full;              /* every entry of the block pattern is a slot of A (no zero fill to clear) */
     double *as;               /* scaled matrix R A C, blocks row-major */
     double *lu;               /* block ILU(0): L (unit) strictly below, U above, inv(D) on the diagonal */
     double *rs, *cs;          /* row and column scales */
@@ -253,7 +255,8 @@ const char *cm_ls_kind_name(cm_ls_kind k)
 
 static void ilu_free_struct(cm_linsolver *s)
 {
-    free(s->bptr); free(s->bcol); free(s->bdiag); free(s->slot2b);
+    free(s->bptr); free(s->bcol); free(s->bdiag); free(s->slot2b); free(s->rin);
+    s->rin = NULL;
     free(s->as); free(s->lu); free(s->mark);
     s->bptr = s->bcol = s->bdiag = s->mark = NULL;
     s->slot2b = NULL;
@@ -316,9 +319,10 @@ static int ilu_build(cm_linsolver *s, const cm_sparse *a)
     s->bdiag = malloc((size_t)nbr * sizeof(int));
     s->mark = malloc((size_t)nbr * sizeof(int));
     s->slot2b = malloc((size_t)a->nnz * sizeof(long));
+    s->rin = malloc((size_t)a->nnz + 1);
     s->as = malloc((size_t)u * bs * sizeof(double));
     s->lu = malloc((size_t)u * bs * sizeof(double));
-    if (!s->bcol || !s->bdiag || !s->mark || !s->slot2b || !s->as || !s->lu) {
+    if (!s->bcol || !s->bdiag || !s->mark || !s->slot2b || !s->rin || !s->as || !s->lu) {
         free(last); ilu_free_struct(s);
         CM_FAIL(CM_ERR_NOMEM, "ilu: out of memory for %ld blocks", u);
     }
@@ -343,7 +347,10 @@ static int ilu_build(cm_linsolver *s, const cm_sparse *a)
                 if (s->bcol[mid] < bj) lo = mid + 1; else hi = mid;
             }
             s->slot2b[k] = (long)lo * bs + (r % nb) * nb + c % nb;
+            s->rin[k] = (unsigned char)(r % nb);
         }
+    /* the slots are distinct entries of the block pattern: as many as it has, they fill it */
+    s->as_full = a->nnz == u * bs;
     s->nb_built = nb;
     return CM_OK;
 }
@@ -690,7 +697,9 @@ static int ilu_factor(cm_linsolver *s, const cm_sparse *a)
         s->cs[c] = 1 / m;
     }
     const int bs = s->nb * s->nb;
-    memset(s->as, 0, (size_t)s->nnzb * bs * sizeof(double));
+    /* (a flow Jacobian's pattern holds whole blocks: then every entry is written below, and
+     * clearing 1.7e6 values first was 1 % of bench-3d-30's instructions) */
+    if (!s->as_full) memset(s->as, 0, (size_t)s->nnzb * bs * sizeof(double));
     for (int c = 0; c < n; c++)
         for (int k = a->colptr[c]; k < a->colptr[c + 1]; k++)
             s->as[s->slot2b[k]] = s->rs[a->rowind[k]] * a->val[k] * s->cs[c];
@@ -842,9 +851,11 @@ static int cpr_acc_blocks(cm_linsolver *s)
     const cm_sparse *a = s->a;
     if (!s->acc && !(s->acc = malloc((size_t)s->nbr * bs * sizeof(double)))) CM_FAIL(CM_ERR_NOMEM, "cpr: out of memory");
     memset(s->acc, 0, (size_t)s->nbr * bs * sizeof(double));
+    /* (the rows' places in their blocks from ilu_build's rin: the modulo here by a block
+     * size known only at run time was 2 % of bench-3d-30's instructions) */
     for (int c = 0; c < a->n; c++) {
         double *blk = &s->acc[(long)(c / nb) * bs + c % nb];
-        for (int k = a->colptr[c]; k < a->colptr[c + 1]; k++) blk[(a->rowind[k] % nb) * nb] += a->val[k];
+        for (int k = a->colptr[c]; k < a->colptr[c + 1]; k++) blk[s->rin[k] * nb] += a->val[k];
     }
     return CM_OK;
 }
