@@ -877,7 +877,6 @@ static inline __attribute__((always_inline)) void flux_jac_q(const fs_sim *s, in
 {
     const fs_model *m = s->m;
     const cm_conn *cn = &s->conn[e];
-    const int nd = 2 * q;
     enum { ND = 2 * NA };
     double dF[NA][ND];
     memset(dF, 0, sizeof dF);
@@ -892,7 +891,7 @@ static inline __attribute__((always_inline)) void flux_jac_q(const fs_sim *s, in
         int moves = lam_a > 0 || lam_b > 0; /* flux() skips the phase: its derivative too, unless a mobility moves */
         for (int j = 0; j < q && !moves; j++) moves = dA[j * FI_N + il] != 0 || dB[j * FI_N + il] != 0;
         if (!moves) continue;
-        double dkh[ND], drho[ND], ddphi[ND], dwa[ND], dla[ND], dlb[ND], dc[ND];
+        double dkh[ND], drho[ND], ddphi[ND];
         const double kk = kh * kh / D;
         for (int j = 0; j < q; j++) {
             dkh[j] = kk * da / (ka * ka) * k1 * dA[j * FI_N + FI_KF];
@@ -921,51 +920,37 @@ static inline __attribute__((always_inline)) void flux_jac_q(const fs_sim *s, in
         const double ls = lam_a + lam_b;
         const double both = ls > 0 ? 4.0 * lam_a * lam_b / (ls * ls) : 0.0;
         const double u = UPW_PA_MIN + (UPW_PA - UPW_PA_MIN) * both;
-        const double ba = ls > 0 ? 4.0 * lam_b * (lam_b - lam_a) / (ls * ls * ls) : 0.0;
+        const double ba = ls > 0 ? 4.0 * lam_b * (lam_b - lam_a) / (ls * ls * ls) : 0.0; /* d both / d lam_a */
         const double bb = ls > 0 ? 4.0 * lam_a * (lam_a - lam_b) / (ls * ls * ls) : 0.0;
         const double th = tanh(dphi / u), wa = 0.5 * (1.0 - th), wb = 1.0 - wa;
-        const double gz = -0.5 * (1.0 - th * th) / u, gu = -gz * dphi / u * (UPW_PA - UPW_PA_MIN);
-        for (int j = 0; j < q; j++) {
-            dwa[j] = gz * ddphi[j] + gu * ba * dA[j * FI_N + il];
-            dwa[q + j] = gz * ddphi[q + j] + gu * bb * dB[j * FI_N + il];
-        }
-        const double la = lam_a * wa, lb = lam_b * wb;
-        for (int j = 0; j < q; j++) {
-            dla[j] = wa * dA[j * FI_N + il] + lam_a * dwa[j];
-            dla[q + j] = lam_a * dwa[q + j];
-            dlb[j] = -lam_b * dwa[j];
-            dlb[q + j] = wb * dB[j * FI_N + il] - lam_b * dwa[q + j];
-        }
-        const double c = -kh * area * dphi / D;
-        for (int d = 0; d < nd; d++) dc[d] = -area / D * (dkh[d] * dphi + kh * ddphi[d]);
-        /* F_k += c (la Y_a + lb Y_b) for each equation's Y (flux()) */
+        const double gz = -0.5 * (1.0 - th * th) / u;                  /* d wa / d dphi */
+        const double gu = -gz * dphi / u * (UPW_PA - UPW_PA_MIN);      /* d wa / d both */
+        const double c = -kh * area * dphi / D;                         /* F_k = c (lam_a wa Y_a + lam_b wb Y_b) */
+        const double ckh = -area * dphi / D, cdp = -kh * area / D;      /* dc / dkh, dc / d dphi */
         const double xa = p == 0 ? a->x_ma : a->y_mg, xb = p == 0 ? b->x_ma : b->y_mg;
         const double ssa = p == 0 ? a->x_s : 0, ssb = p == 0 ? b->x_s : 0;
-        const int nk = 2 + (m->salt ? 1 : 0) + (m->heat ? 1 : 0);
-        for (int t = 0; t < nk; t++) {
-            int k;
+        /* per equation k: Y_a, Y_b and their PV derivatives' field (the components it rides) */
+        for (int k = 0; k < q; k++) {
             double ya, yb;
-            double dya[NA], dyb[NA];
-            if (t == 0) {
-                k = FS_EQ_W; ya = 1 - xa - ssa; yb = 1 - xb - ssb;
-                for (int j = 0; j < q; j++) {
-                    dya[j] = -dA[j * FI_N + ix] - (p == 0 ? dA[j * FI_N + FI_XS] : 0);
-                    dyb[j] = -dB[j * FI_N + ix] - (p == 0 ? dB[j * FI_N + FI_XS] : 0);
-                }
-            } else if (t == 1) {
-                k = FS_EQ_M; ya = xa; yb = xb;
-                for (int j = 0; j < q; j++) { dya[j] = dA[j * FI_N + ix]; dyb[j] = dB[j * FI_N + ix]; }
-            } else if (t == 2 && m->salt) {
-                k = m->eq_s; ya = ssa; yb = ssb;
-                for (int j = 0; j < q; j++) { dya[j] = p == 0 ? dA[j * FI_N + FI_XS] : 0; dyb[j] = p == 0 ? dB[j * FI_N + FI_XS] : 0; }
-            } else {
-                k = m->eq_e; ya = a->h[p]; yb = b->h[p];
-                for (int j = 0; j < q; j++) { dya[j] = dA[j * FI_N + ih]; dyb[j] = dB[j * FI_N + ih]; }
-            }
-            const double A = la * ya + lb * yb;
+            int f1, f2 = -1;
+            double s1 = 1, s2 = 1;
+            if (k == FS_EQ_W) { ya = 1 - xa - ssa; yb = 1 - xb - ssb; f1 = ix; s1 = -1; if (p == 0 && m->salt) { f2 = FI_XS; s2 = -1; } }
+            else if (k == FS_EQ_M) { ya = xa; yb = xb; f1 = ix; }
+            else if (m->salt && k == m->eq_s) { ya = ssa; yb = ssb; f1 = FI_XS; if (p != 0) s1 = 0; }
+            else if (m->heat && k == m->eq_e) { ya = a->h[p]; yb = b->h[p]; f1 = ih; }
+            else continue; /* the hydrate component of the kinetic model does not flow */
+            const double A = lam_a * wa * ya + lam_b * wb * yb, B = lam_a * ya - lam_b * yb; /* dA / dwa = B */
+            const double pd = cdp * A + c * B * gz;                  /* dF / d dphi */
+            const double pla = c * (wa * ya + B * gu * ba);          /* dF / d lam_a */
+            const double plb = c * (wb * yb + B * gu * bb);          /* dF / d lam_b */
+            const double pkh = ckh * A;                              /* dF / d kh */
+            const double pya = c * lam_a * wa, pyb = c * lam_b * wb;  /* dF / d Y_a, d Y_b */
             for (int j = 0; j < q; j++) {
-                dF[k][j] += dc[j] * A + c * (dla[j] * ya + la * dya[j] + dlb[j] * yb);
-                dF[k][q + j] += dc[q + j] * A + c * (dla[q + j] * ya + dlb[q + j] * yb + lb * dyb[j]);
+                const double *ga = &dA[j * FI_N], *gb = &dB[j * FI_N];
+                const double dya = s1 * ga[f1] + (f2 >= 0 ? s2 * ga[f2] : 0.0);
+                const double dyb = s1 * gb[f1] + (f2 >= 0 ? s2 * gb[f2] : 0.0);
+                dF[k][j] += pd * ddphi[j] + pla * ga[il] + pkh * dkh[j] + pya * dya;
+                dF[k][q + j] += pd * ddphi[q + j] + plb * gb[il] + pkh * dkh[q + j] + pyb * dyb;
             }
         }
     }

@@ -148,6 +148,9 @@ it_row "rz-2400 (whole run)" cases/bench-rz-2400.ini 12.4 run
 it_row "3d-30^3 (per iter)" cases/bench-3d-30.ini 0.1 it
 # the inexact Newton forcing term (fs_sim.c FS_ETA_MAX) against every solve to 1e-10
 it_row "3d-30^3, exact solves" cases/bench-3d-30.ini 0.1 it HBSIM_NEWTON_FORCING=0
+# the Jacobian's flux columns by differences of full flux evaluations (fs_sim.c jacobian,
+# before flux_jac's chain rule): compare its jac_ms/it with the first 3d row's
+it_row "3d-30^3, flux by diffs" cases/bench-3d-30.ini 0.1 it HBSIM_JAC_FLUX_FD=1
 if [ "${BENCH_LARGE:-0}" = 1 ]; then
     # field-class3-rz flow only, 2 years (issue 11: under 2 minutes), forcing term on / off
     it_row "field-class3-rz (run)" cases/field-class3-rz.ini 120 run
@@ -161,7 +164,8 @@ fi
 echo "   jac/lin ms/it: the run's own wall split (inflated on a loaded machine); cpu_ms/it: the Newton loop's share"
 echo "   of the user CPU time per iteration; ratio: cpu figure over the target (<= 1 meets it: the whole run's CPU"
 echo "   seconds for rz-2400 and field-class3-rz, cpu_ms/it for 3D); 'exact solves': HBSIM_NEWTON_FORCING=0, every"
-echo "   linear solve to 1e-10 as before the inexact Newton forcing term."
+echo "   linear solve to 1e-10 as before the inexact Newton forcing term; 'flux by diffs': HBSIM_JAC_FLUX_FD=1, the"
+echo "   Jacobian's flux derivatives by one-sided differences of full flux evaluations (before flux_jac)."
 if [ "${BENCH_CALLGRIND:-0}" = 1 ] && command -v valgrind >/dev/null && command -v callgrind_annotate >/dev/null; then
     # instructions, which a loaded machine does not move: bench-3d-30's first 600 s step under
     # callgrind (~3 min), split into the Jacobian (fs_sim.c jacobian(), property evaluations and

@@ -19,7 +19,26 @@
 
 #define NC 7
 
-static void jacobian_against_central_differences(const char *text)
+/* The five-state set of cells (PVs: the state's first two, T in the heat slot). */
+static const int st5[NC] = {FS_AQU, FS_AQG, FS_AGH, FS_AQH, FS_AQH, FS_AQH, FS_AGH};
+static void pv5(const fs_model *m, double pv[NC][3])
+{
+    double peq = 0, d = 0;
+    CHECK(fs_pr_hyd_peq(m, 285.15, 0.0, &peq, &d) == CM_OK);
+    const double v[NC][3] = {
+        {4.5e6, 1e-4, 285.15},          /* Aqu, dissolved methane below saturation */
+        {5.0e6, 0.7, 285.2},            /* AqG */
+        {0.15, 0.55, 285.15},           /* AGH: S_G, S_A; P = P_eq(T) */
+        {9.0e6, 0.6, 285.1},            /* AqH */
+        {8.0e6, 1 - 1e-6, 285.15},      /* AqH with a trace of hydrate: about to lose it */
+        {peq + 3e3, 0.7, 285.15},       /* AqH 3 kPa above P_eq: about to release gas */
+        {0.02, 0.9, 285.3},             /* AGH with little gas */
+    };
+    memcpy(pv, v, sizeof v);
+}
+
+static void jacobian_against_central_differences(const char *text, const int st[NC],
+                                                 void (*pv_of)(const fs_model *m, double pv[NC][3]))
 {
     char path[1100];
     snprintf(path, sizeof path, "%s/jac.ini", t_tmpdir());
@@ -32,19 +51,8 @@ static void jacobian_against_central_differences(const char *text)
     CHECK_MSG(fs_sim_create(m, &s) == CM_OK && fs_sim_init(s) == CM_OK, "%s", cm_error_msg());
     const int q = m->neq;
     CHECK(q == 3 && m->eq_e == 2);
-    /* the states, cell by cell (PVs: state's first two, T in the heat slot) */
-    double peq = 0, d = 0;
-    CHECK(fs_pr_hyd_peq(m, 285.15, 0.0, &peq, &d) == CM_OK);
-    static const int st[NC] = {FS_AQU, FS_AQG, FS_AGH, FS_AQH, FS_AQH, FS_AQH, FS_AGH};
-    const double pv[NC][3] = {
-        {4.5e6, 1e-4, 285.15},          /* Aqu, dissolved methane below saturation */
-        {5.0e6, 0.7, 285.2},            /* AqG */
-        {0.15, 0.55, 285.15},           /* AGH: S_G, S_A; P = P_eq(T) */
-        {9.0e6, 0.6, 285.1},            /* AqH */
-        {8.0e6, 1 - 1e-6, 285.15},      /* AqH with a trace of hydrate: about to lose it */
-        {peq + 3e3, 0.7, 285.15},       /* AqH 3 kPa above P_eq: about to release gas */
-        {0.02, 0.9, 285.3},             /* AGH with little gas */
-    };
+    double pv[NC][3];
+    pv_of(m, pv);
     int *sts = fs_sim_states(s);
     double *x = fs_sim_pv(s);
     for (int c = 0; c < NC; c++) {
@@ -141,7 +149,7 @@ TEST(fs_jacobian_matches_central_differences)
         "[material SAND]\nporosity = 0.3\npermeability_m2 = 1e-13\npore_compressibility_1_pa = 1e-9\n"
         "relperm = power\nrelperm_n = 3\nsaturation_basis = fluid\n"
         "[initial]\nstate = AqH\npressure_pa = 8e6\ntemperature_degC = 12\nsat_hydrate = 0.3\n"
-        "[boundary WELL]\nface = xmin\nstate = Aqu\npressure_pa = 4e6\ntemperature_degC = 12\n");
+        "[boundary WELL]\nface = xmin\nstate = Aqu\npressure_pa = 4e6\ntemperature_degC = 12\n", st5, pv5);
 }
 
 /* The same states in a vertical column (gravity in every connection's potential, so the
@@ -160,5 +168,30 @@ TEST(fs_jacobian_matches_central_differences_column)
         "capillary = vangenuchten\nvg_alpha_1_pa = 1e-4\nvg_m = 0.45\nvg_s_lr = 0.1\n"
         "perm_reduction = power\nperm_reduction_n = 3\n"
         "[initial]\nstate = AqH\npressure_pa = 8e6\ntemperature_degC = 12\nsat_hydrate = 0.3\n"
-        "[boundary WELL]\nface = zmin\nstate = Aqu\npressure_pa = 4e6\ntemperature_degC = 12\n");
+        "[boundary WELL]\nface = zmin\nstate = Aqu\npressure_pa = 4e6\ntemperature_degC = 12\n", st5, pv5);
+}
+
+/* Gas and water in every cell at pressures a few Pa apart: each connection's potential
+ * difference is within the upstream smoothing width (UPW_PA = 5 Pa where both cells hold the
+ * phase, fs_sim.c fs_upstream_weight), so the weights' derivatives by the potential and by
+ * the mobilities (through the width) are a large part of the flux derivatives. */
+static const int st_aqg[NC] = {FS_AQG, FS_AQG, FS_AQG, FS_AQG, FS_AQG, FS_AQG, FS_AQG};
+static void pv_aqg(const fs_model *m, double pv[NC][3])
+{
+    (void)m;
+    static const double dp[NC] = {0, 2, 3, 7, 6, 1, 4}, sa[NC] = {0.5, 0.7, 0.55, 0.9, 0.6, 0.75, 0.65};
+    for (int c = 0; c < NC; c++) { pv[c][0] = 5e6 + dp[c]; pv[c][1] = sa[c]; pv[c][2] = 285.15 + 0.01 * c; }
+}
+
+TEST(fs_jacobian_matches_central_differences_near_stagnation)
+{
+    jacobian_against_central_differences(
+        "[run]\nname = jac\nt_end_s = 1000\ndt_init_s = 100\n"
+        "[mesh]\nnx = 7\nny = 1\nnz = 1\ndx_m = 1\ndy_m = 1\ndz_m = 1\n"
+        "[physics]\nheat = true\nhydrate = equilibrium\n"
+        "[material SAND]\nporosity = 0.3\npermeability_m2 = 1e-13\npore_compressibility_1_pa = 1e-9\n"
+        "relperm = power\nrelperm_n = 3\nsaturation_basis = fluid\n"
+        "[initial]\nstate = AqG\npressure_pa = 5e6\ntemperature_degC = 12\nsat_gas = 0.4\n"
+        "[boundary TOP]\nface = xmax\nstate = AqG\npressure_pa = 5e6\ntemperature_degC = 12\nsat_gas = 0.4\n",
+        st_aqg, pv_aqg);
 }
