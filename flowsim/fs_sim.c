@@ -893,6 +893,7 @@ static inline __attribute__((always_inline)) void flux_jac_q(const fs_sim *s, in
         if (!moves) continue;
         double dkh[ND], drho[ND], ddphi[ND];
         const double kk = kh * kh / D;
+        _Pragma("GCC unroll 5")
         for (int j = 0; j < q; j++) {
             dkh[j] = kk * da / (ka * ka) * k1 * dA[j * FI_N + FI_KF];
             dkh[q + j] = db > 0 ? kk * db / (kb * kb) * k2 * dB[j * FI_N + FI_KF] : 0.0;
@@ -902,16 +903,19 @@ static inline __attribute__((always_inline)) void flux_jac_q(const fs_sim *s, in
         if (S > 0) {
             rho = (sa * a->rho[p] + sb * b->rho[p]) / S;
             const double fa = a->s[p] > 0 ? (a->rho[p] - rho) / S : 0, fb = b->s[p] > 0 ? (b->rho[p] - rho) / S : 0;
-            for (int j = 0; j < q; j++) {
+            _Pragma("GCC unroll 5")
+        for (int j = 0; j < q; j++) {
                 drho[j] = sa / S * dA[j * FI_N + ir] + fa * dA[j * FI_N + is];
                 drho[q + j] = sb / S * dB[j * FI_N + ir] + fb * dB[j * FI_N + is];
             }
         } else {
             rho = 0.5 * (a->rho[p] + b->rho[p]);
-            for (int j = 0; j < q; j++) { drho[j] = 0.5 * dA[j * FI_N + ir]; drho[q + j] = 0.5 * dB[j * FI_N + ir]; }
+            _Pragma("GCC unroll 5")
+        for (int j = 0; j < q; j++) { drho[j] = 0.5 * dA[j * FI_N + ir]; drho[q + j] = 0.5 * dB[j * FI_N + ir]; }
         }
         const double gcd = m->gravity * cn->cos_up * D;
         const double dphi = (p == 0 ? b->p_a - a->p_a : b->p_g - a->p_g) + rho * gcd;
+        _Pragma("GCC unroll 5")
         for (int j = 0; j < q; j++) {
             ddphi[j] = -dA[j * FI_N + ip] + gcd * drho[j];
             ddphi[q + j] = dB[j * FI_N + ip] + gcd * drho[q + j];
@@ -945,7 +949,8 @@ static inline __attribute__((always_inline)) void flux_jac_q(const fs_sim *s, in
             const double plb = c * (wb * yb + B * gu * bb);          /* dF / d lam_b */
             const double pkh = ckh * A;                              /* dF / d kh */
             const double pya = c * lam_a * wa, pyb = c * lam_b * wb;  /* dF / d Y_a, d Y_b */
-            for (int j = 0; j < q; j++) {
+            _Pragma("GCC unroll 5")
+        for (int j = 0; j < q; j++) {
                 const double *ga = &dA[j * FI_N], *gb = &dB[j * FI_N];
                 const double dya = s1 * ga[f1] + (f2 >= 0 ? s2 * ga[f2] : 0.0);
                 const double dyb = s1 * gb[f1] + (f2 >= 0 ? s2 * gb[f2] : 0.0);
@@ -956,6 +961,7 @@ static inline __attribute__((always_inline)) void flux_jac_q(const fs_sim *s, in
     }
     if (m->heat) { /* conduction: F_e += -lh A (T_b - T_a) / D */
         const double lh = D / (da / a->cond + (db > 0 ? db / b->cond : 0.0)), dT = b->t - a->t, kk = lh * lh / D;
+        _Pragma("GCC unroll 5")
         for (int j = 0; j < q; j++) {
             const double dla_ = kk * da / (a->cond * a->cond) * dA[j * FI_N + FI_CD];
             const double dlb_ = db > 0 ? kk * db / (b->cond * b->cond) * dB[j * FI_N + FI_CD] : 0.0;
@@ -964,6 +970,7 @@ static inline __attribute__((always_inline)) void flux_jac_q(const fs_sim *s, in
         }
     }
     for (int k = 0; k < q; k++)
+        _Pragma("GCC unroll 5")
         for (int j = 0; j < q; j++) { Ja[k * q + j] = dF[k][j]; Jb[k * q + j] = dF[k][q + j]; }
 }
 
