@@ -140,14 +140,17 @@ static void jacobian_against_central_differences(const char *text, const int st[
     cm_scene_free(sc);
 }
 
+/* the scenes' common sections */
+#define JAC_RUN "[run]\nname = jac\nt_end_s = 1000\ndt_init_s = 100\n"
+#define JAC_ROW "[mesh]\nnx = 7\nny = 1\nnz = 1\ndx_m = 1\ndy_m = 1\ndz_m = 1\n"
+#define JAC_PHYSICS "[physics]\nheat = true\nhydrate = equilibrium\n"
+#define JAC_SAND "[material SAND]\nporosity = 0.3\npermeability_m2 = 1e-13\npore_compressibility_1_pa = 1e-9\n" \
+                 "relperm = power\nrelperm_n = 3\nsaturation_basis = fluid\n"
+
 TEST(fs_jacobian_matches_central_differences)
 {
     jacobian_against_central_differences(
-        "[run]\nname = jac\nt_end_s = 1000\ndt_init_s = 100\n"
-        "[mesh]\nnx = 7\nny = 1\nnz = 1\ndx_m = 1\ndy_m = 1\ndz_m = 1\n"
-        "[physics]\nheat = true\nhydrate = equilibrium\n"
-        "[material SAND]\nporosity = 0.3\npermeability_m2 = 1e-13\npore_compressibility_1_pa = 1e-9\n"
-        "relperm = power\nrelperm_n = 3\nsaturation_basis = fluid\n"
+        JAC_RUN JAC_ROW JAC_PHYSICS JAC_SAND
         "[initial]\nstate = AqH\npressure_pa = 8e6\ntemperature_degC = 12\nsat_hydrate = 0.3\n"
         "[boundary WELL]\nface = xmin\nstate = Aqu\npressure_pa = 4e6\ntemperature_degC = 12\n", st5, pv5);
 }
@@ -156,15 +159,12 @@ TEST(fs_jacobian_matches_central_differences)
  * mixed phase densities of flux() enter the derivative), graded cells (unequal distances to
  * the faces), van Genuchten capillary pressure (P_A moves with the saturations) and the
  * power-law permeability reduction (each cell's k moves with S_H: the harmonic mean's
- * derivative): every term of fs_sim.c flux_jac's chain rule is exercised. */
+ * derivative). (The densities' own derivatives in the gravity term, water's and gas's
+ * compressibility times g D, stay below the tolerance at these states.) */
 TEST(fs_jacobian_matches_central_differences_column)
 {
     jacobian_against_central_differences(
-        "[run]\nname = jac\nt_end_s = 1000\ndt_init_s = 100\n"
-        "[mesh]\nnx = 1\nny = 1\nnz = 7\ndx_m = 1\ndy_m = 1\ndz_m = 0.5 0.7 1 1.3 1 0.8 0.6\n"
-        "[physics]\nheat = true\nhydrate = equilibrium\n"
-        "[material SAND]\nporosity = 0.3\npermeability_m2 = 1e-13\npore_compressibility_1_pa = 1e-9\n"
-        "relperm = power\nrelperm_n = 3\nsaturation_basis = fluid\n"
+        JAC_RUN "[mesh]\nnx = 1\nny = 1\nnz = 7\ndx_m = 1\ndy_m = 1\ndz_m = 0.5 0.7 1 1.3 1 0.8 0.6\n" JAC_PHYSICS JAC_SAND
         "capillary = vangenuchten\nvg_alpha_1_pa = 1e-4\nvg_m = 0.45\nvg_s_lr = 0.1\n"
         "perm_reduction = power\nperm_reduction_n = 3\n"
         "[initial]\nstate = AqH\npressure_pa = 8e6\ntemperature_degC = 12\nsat_hydrate = 0.3\n"
@@ -186,11 +186,7 @@ static void pv_aqg(const fs_model *m, double pv[NC][3])
 TEST(fs_jacobian_matches_central_differences_near_stagnation)
 {
     jacobian_against_central_differences(
-        "[run]\nname = jac\nt_end_s = 1000\ndt_init_s = 100\n"
-        "[mesh]\nnx = 7\nny = 1\nnz = 1\ndx_m = 1\ndy_m = 1\ndz_m = 1\n"
-        "[physics]\nheat = true\nhydrate = equilibrium\n"
-        "[material SAND]\nporosity = 0.3\npermeability_m2 = 1e-13\npore_compressibility_1_pa = 1e-9\n"
-        "relperm = power\nrelperm_n = 3\nsaturation_basis = fluid\n"
+        JAC_RUN JAC_ROW JAC_PHYSICS JAC_SAND
         "[initial]\nstate = AqG\npressure_pa = 5e6\ntemperature_degC = 12\nsat_gas = 0.4\n"
         "[boundary TOP]\nface = xmax\nstate = AqG\npressure_pa = 5e6\ntemperature_degC = 12\nsat_gas = 0.4\n",
         st_aqg, pv_aqg);
