@@ -11,29 +11,19 @@
 #include <string.h>
 
 /* cases/cp-terzaghi.ini cut down to 6 cells and a fixed step of 50 s, so that step 3 of the
- * three-step run is the step after the two-step run's last */
+ * three-step run is the step after the two-step run's last ([coupling] is the file's last
+ * section: its keys are appended) */
 static const char *scene(const char *dir, const char *tag, const char *t_end)
 {
     static char path[8192];
+    char out[4096];
     snprintf(path, sizeof path, "%s/%s.ini", dir, tag);
-    FILE *f = fopen("cases/cp-terzaghi.ini", "r");
-    CHECK(f != NULL);
-    static char text[65536];
-    size_t l = 0;
-    char line[4096], te[64];
-    snprintf(te, sizeof te, "t_end_s = %s\n", t_end);
-    const char *const sub[][2] = {{"nz = ", "nz = 6\n"}, {"t_end_s = ", te}, {"dt_init_s = ", "dt_init_s = 50\n"},
-                                  {"dt_max_s = ", "dt_max_s = 50\n"}};
-    while (fgets(line, sizeof line, f)) {
-        const char *rep = line;
-        for (size_t i = 0; i < sizeof sub / sizeof sub[0]; i++)
-            if (!strncmp(line, sub[i][0], strlen(sub[i][0]))) rep = sub[i][1];
-        l += (size_t)snprintf(text + l, sizeof text - l, "%s", rep);
-    }
-    fclose(f);
-    /* [coupling] is the file's last section */
-    snprintf(text + l, sizeof text - l, "dt_init_s = 50\ndt_max_s = 50\nkeep_iterations = all\n");
-    t_write_text(path, text);
+    int rc = t_run(out, sizeof out,
+                   "sed -e 's/^nz = .*/nz = 6/' -e 's/^t_end_s = .*/t_end_s = %s/' -e 's/^dt_init_s = .*/dt_init_s = 50/' "
+                   "-e 's/^dt_max_s = .*/dt_max_s = 50/' cases/cp-terzaghi.ini > %s && "
+                   "printf 'dt_init_s = 50\\ndt_max_s = 50\\nkeep_iterations = all\\n' >> %s",
+                   t_end, path, path);
+    CHECK_MSG(rc == 0, "writing %s: %s", path, out);
     return path;
 }
 
