@@ -249,6 +249,10 @@ static int cmd_run(const char *scene, const char *out, double rtol, int quiet)
     return 0;
 }
 
+/* A PETSc option: "-x..." (one dash, then a name). A bare "-" is a value (--summary -,
+ * standard output), "--x" one of ours. */
+static int petsc_option(const char *a) { return a[0] == '-' && a[1] && a[1] != '-'; }
+
 int main(int argc, char **argv)
 {
     /* help and version without MPI (PETSc would take --help for its own) */
@@ -286,7 +290,7 @@ int main(int argc, char **argv)
                 fprintf(stderr, "%s: --rtol '%s': expected a number in (0, 1)\n", cmd, argv[i]);
                 return 2;
             }
-        } else if (argv[i][0] == '-' && argv[i][1] != '-') break;    /* PETSc's options from here */
+        } else if (petsc_option(argv[i])) break;    /* PETSc's options from here */
         else if (argv[i][0] == '-' || scene) {
             fprintf(stderr, "%s: unexpected argument '%s'\n%s", cmd, argv[i], USAGE);
             return 2;

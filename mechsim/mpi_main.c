@@ -198,6 +198,10 @@ static int cmd_run(const char *scene, const char *out, double rtol)
     return 0;
 }
 
+/* A PETSc option: "-x..." (one dash, then a name). A bare "-" is a value (--summary -,
+ * standard output), "--x" one of ours. */
+static int petsc_option(const char *a) { return a[0] == '-' && a[1] && a[1] != '-'; }
+
 int main(int argc, char **argv)
 {
     /* help and version without MPI (PETSc would take --help for its own) */
@@ -222,7 +226,7 @@ int main(int argc, char **argv)
         char *args[16] = {argv[1]};   /* "batch" (ex_mech_batch_parse's argv[0]) */
         int na = 1, i;
         double rtol = 0.0;
-        for (i = 2; i < argc && !(argv[i][0] == '-' && argv[i][1] != '-'); i++) {
+        for (i = 2; i < argc && !(petsc_option(argv[i])); i++) {
             if (!strcmp(argv[i], "--help")) { fputs(USAGE, stdout); return 0; }
             if (!strcmp(argv[i], "--rtol") && i + 1 < argc) {
                 char *end;
@@ -257,7 +261,7 @@ int main(int argc, char **argv)
                 fprintf(stderr, "mechsim run: --rtol '%s': expected a number in (0, 1)\n", argv[i]);
                 return 2;
             }
-        } else if (argv[i][0] == '-' && argv[i][1] != '-') break;    /* PETSc's options from here */
+        } else if (petsc_option(argv[i])) break;    /* PETSc's options from here */
         else if (argv[i][0] == '-' || scene) {
             fprintf(stderr, "mechsim run: unexpected argument '%s'\n%s", argv[i], USAGE);
             return 2;

@@ -229,12 +229,12 @@ TEST(mpi_refuses_bad_input_with_exit_2)
     CHECK_HAS(out, "fewer zone layers than the 2 ranks");
     /* `--summary -` of `mechsim batch` (no reply channel) is refused, not written to a
      * file named "-" (the serve loops send it on the channel: mpi_serve_summaries_on_the_channel;
-     * batch's arguments end at the first PETSc option, "-", so --summary has no PATH) */
+     * a bare "-" is a value, not a PETSc option, so the batch sees it and says why) */
     char bin[4096];
     CHECK_MSG(realpath(mpi_bin(), bin) != NULL, "%s not found", mpi_bin());
     ec = t_run(out, sizeof out, "cd %s && %s -n 1 %s/mechsim batch none.ini --summary -", d, mpx, bin);
     CHECK_INT(ec, 2);
-    CHECK_HAS(out, "--summary needs PATH");
+    CHECK_HAS(out, "--summary -: only in mechsim serve");
     snprintf(path, sizeof path, "%s/-", d);
     CHECK_MSG(access(path, F_OK) != 0, "a file named '-' was written in %s", d);
 }
