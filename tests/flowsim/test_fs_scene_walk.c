@@ -223,10 +223,19 @@ TEST(fs_scene_walk_absurd_values_refused)
     snprintf(cmd, sizeof cmd, "find cases -maxdepth 1 -type f ! -name '*.ini' -exec cp {} '%s/' ';'", t_tmpdir());
     CHECK_INT(t_run(NULL, 0, "%s", cmd), 0);
     for (size_t i = 0; i < g.gl_pathc; i++) {
-        /* cases/field-3d.ini is cases/field-3d-coarse.ini's keys on 25 x the cells (252 000):
-         * its walk would build that model once a (key, value) pair (an hour here); its keys
-         * are walked in the coarse scene's */
-        if (!strcmp(g.gl_pathv[i], "cases/field-3d.ini")) continue;
+        /* cases/field-3d.ini is cases/field-3d-coarse.ini on 25 x the cells (252 000): its
+         * walk would build that model once a (key, value) pair (an hour here). It is walked
+         * on the coarse scene's columns (nx, ny, dx_m, dy_m), so that its own keys
+         * (ranks_flow, ranks_mech, call_timeout_s) are walked too. */
+        if (!strcmp(g.gl_pathv[i], "cases/field-3d.ini")) {
+            char shrunk[1024];
+            snprintf(shrunk, sizeof shrunk, "%s/field-3d-columns-50m.ini", t_tmpdir());
+            CHECK_INT(t_run(NULL, 0, "sed -e 's/^nx = 120$/nx = 24/' -e 's/^ny = 60$/ny = 12/' -e 's/^dx_m = 10$/dx_m = 50/' "
+                                     "-e 's/^dy_m = 10$/dy_m = 50/' cases/field-3d.ini > '%s' && grep -q '^nx = 24$' '%s' && "
+                                     "grep -q '^dy_m = 50$' '%s'", shrunk, shrunk, shrunk), 0);
+            walk_case(shrunk, &wc);
+            continue;
+        }
         walk_case(g.gl_pathv[i], &wc);
     }
     t_info("%zu cases, %d distinct numeric keys walked: %d (line, value) cases refused with the key named, %d accepted, "
