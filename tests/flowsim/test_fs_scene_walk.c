@@ -226,13 +226,20 @@ TEST(fs_scene_walk_absurd_values_refused)
         /* cases/field-3d.ini is cases/field-3d-coarse.ini on 25 x the cells (252 000): its
          * walk would build that model once a (key, value) pair (an hour here). It is walked
          * on the coarse scene's columns (nx, ny, dx_m, dy_m), so that its own keys
-         * (ranks_flow, ranks_mech, call_timeout_s) are walked too. */
+         * (ranks_flow, ranks_mech, call_timeout_s) are walked too; the coupler's reader wants
+         * the MPI programs to exist (a build without `make mpi` has none), so mpi_bin_dir
+         * names two stand-ins that are never run */
         if (!strcmp(g.gl_pathv[i], "cases/field-3d.ini")) {
-            char shrunk[1024];
+            char shrunk[1024], stubs[1024], abs_stubs[4096];
             snprintf(shrunk, sizeof shrunk, "%s/field-3d-columns-50m.ini", t_tmpdir());
+            snprintf(stubs, sizeof stubs, "%s/mpi-stand-ins", t_tmpdir());
+            CHECK_INT(t_run(NULL, 0, "mkdir -p '%s' && for p in mechsim flowsim; do printf '#!/bin/sh\nexit 2\n' > '%s'/$p; "
+                                     "chmod +x '%s'/$p; done", stubs, stubs, stubs), 0);
+            CHECK_MSG(realpath(stubs, abs_stubs) != NULL, "%s", stubs);
             CHECK_INT(t_run(NULL, 0, "sed -e 's/^nx = 120$/nx = 24/' -e 's/^ny = 60$/ny = 12/' -e 's/^dx_m = 10$/dx_m = 50/' "
-                                     "-e 's/^dy_m = 10$/dy_m = 50/' cases/field-3d.ini > '%s' && grep -q '^nx = 24$' '%s' && "
-                                     "grep -q '^dy_m = 50$' '%s'", shrunk, shrunk, shrunk), 0);
+                                     "-e 's/^dy_m = 10$/dy_m = 50/' -e 's|^ranks_mech = 2$|ranks_mech = 2\\nmpi_bin_dir = %s|' "
+                                     "cases/field-3d.ini > '%s' && grep -q '^nx = 24$' '%s' && grep -q '^dy_m = 50$' '%s' && "
+                                     "grep -q '^mpi_bin_dir = ' '%s'", abs_stubs, shrunk, shrunk, shrunk, shrunk), 0);
             walk_case(shrunk, &wc);
             continue;
         }
