@@ -17,6 +17,7 @@
  * uninterrupted persistent run. Also here, with the same oracle and bounds: the linear
  * predictor of a step's first input against the constant one. */
 #include "tests/testlib.h"
+#include "tests/coupler/tiny_terzaghi.h"
 #include "exchange/reader.h"
 #include "exchange/runpath.h"
 
@@ -125,35 +126,6 @@ static void warm_equals_cold(const char *scene, const char *tag, double tol_p, d
     CHECK(t_json_num(js, "counts.steps") == t_json_num(jb, "counts.steps"));
 }
 
-/* cases/cp-terzaghi.ini cut down as in test_cp_resume.c: 4 cells, a stiff skeleton (two
- * coupling iterations a step with Aitken, so every step has a warm call), three steps
- * from a non-round dt_init_s. */
-static const char *tiny_scene(const char *dir)
-{
-    static char path[8192];
-    snprintf(path, sizeof path, "%s/tiny.ini", dir);
-    FILE *f = fopen("cases/cp-terzaghi.ini", "r");
-    CHECK(f != NULL);
-    static char text[65536];
-    size_t l = 0;
-    char line[4096];
-    static const char *const sub[][2] = {
-        {"nz = ", "nz = 4\n"}, {"t_end_s = ", "t_end_s = 400\n"}, {"dt_init_s = ", "dt_init_s = 123.4567891234\n"},
-        {"dt_max_s = ", "dt_max_s = 1000\n"}, {"tol_porosity = ", "tol_porosity = 1e-6\n"},
-        {"tol_pressure_pa = ", "tol_pressure_pa = 100\n"}, {"bulk_modulus_pa = ", "bulk_modulus_pa = 5e9\n"},
-        {"shear_modulus_pa = ", "shear_modulus_pa = 3e9\n"}};
-    while (f && fgets(line, sizeof line, f)) {
-        const char *rep = line;
-        for (size_t i = 0; i < sizeof sub / sizeof sub[0]; i++)
-            if (!strncmp(line, sub[i][0], strlen(sub[i][0]))) rep = sub[i][1];
-        l += (size_t)snprintf(text + l, sizeof text - l, "%s", rep);
-    }
-    if (f) fclose(f);
-    snprintf(text + l, sizeof text - l, "aitken = on\nworkers = persistent\n"); /* [coupling] is the last section */
-    t_write_text(path, text);
-    return path;
-}
-
 static void same_history(const char *a, const char *b, const char *what)
 {
     char out[8192];
@@ -163,7 +135,9 @@ static void same_history(const char *a, const char *b, const char *what)
 TEST(cp_warm_retry_and_resume_repeat_the_run)
 {
     const char *d = t_tmpdir();
-    const char *sc = tiny_scene(d);
+    /* the resume tests' 4-cell column: several coupling iterations a step, so every step
+     * has a warm call */
+    const char *sc = tiny_scene(d, "tiny", "workers = persistent\n");
     char out[8192], clean[4096], r[4096], js[8192];
     snprintf(clean, sizeof clean, "%s/clean", d);
     CHECK_MSG(t_run(out, sizeof out, "%s/coupler run %s --out %s --quiet", t_bin(), sc, clean) == 0, "%s", out);
