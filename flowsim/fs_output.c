@@ -193,6 +193,48 @@ int fs_output_fields(fs_output *o, fs_sim *s)
     return CM_OK;
 }
 
+/* summary.json's run members (fs_output.h); the MPI flavour's rank 0 writes the same */
+void fs_output_summary_run(cm_json *j, const fs_model *m, const fs_sim *s, double wall_total_s, double io_s)
+{
+    const fs_counters *k = fs_sim_counters(s);
+    cm_json_str(j, "version", HBSIM_VERSION);
+    cm_json_str(j, "scene", m->scene_name);
+    cm_json_begin_object(j, "wall_s");
+    cm_json_num(j, "total", wall_total_s);
+    cm_json_num(j, "flow", k->wall_newton_s);
+    cm_json_num(j, "io", io_s);
+    cm_json_num(j, "jacobian", k->wall_jacobian_s);
+    cm_json_num(j, "linear_solve", k->wall_linear_s);
+    cm_json_end_object(j);
+    cm_json_begin_object(j, "counts");
+    cm_json_int(j, "steps", k->steps);
+    cm_json_int(j, "newton_iterations", k->newton);
+    cm_json_int(j, "dt_cuts", k->cuts);
+    cm_json_int(j, "phase_switches", k->switches);
+    cm_json_int(j, "oscillation_locks", k->oscillation_locks);
+    cm_json_int(j, "cells", m->n_cells);
+    cm_json_end_object(j);
+    cm_json_begin_object(j, "balance_rel");
+    for (int q = 0; q < m->neq; q++) cm_json_num(j, fs_equation_name(m, q), k->balance_step_worst[q]);
+    cm_json_end_object(j);
+    cm_json_begin_object(j, "balance_cumulative_rel");
+    for (int q = 0; q < m->neq; q++) cm_json_num(j, fs_equation_name(m, q), k->balance_cum[q]);
+    cm_json_end_object(j);
+}
+
+void fs_output_monitor_json(cm_json *j, const fs_model *m, int i, const fs_sec *v, int state)
+{
+    const char *nm = m->mon[i].name;
+    char key[160];
+    snprintf(key, sizeof key, "%s_pressure_gas_pa", nm); cm_json_num(j, key, v->p_g);
+    if (m->heat) { snprintf(key, sizeof key, "%s_temperature_k", nm); cm_json_num(j, key, v->t); }
+    if (m->hydrate) { snprintf(key, sizeof key, "%s_sat_hydrate", nm); cm_json_num(j, key, v->s[FS_H]); }
+    if (m->ice) { snprintf(key, sizeof key, "%s_sat_ice", nm); cm_json_num(j, key, v->s[FS_I]); }
+    if (m->salt) { snprintf(key, sizeof key, "%s_x_salt", nm); cm_json_num(j, key, v->x_s); }
+    snprintf(key, sizeof key, "%s_state", nm);
+    cm_json_str(j, key, fs_state_name(fs_state_reported(m, state, v)));
+}
+
 int fs_output_finish(fs_output *o, fs_sim *s, int rc_run, const char *msg, double wall_total)
 {
     double t0 = cm_wall_s();
@@ -217,33 +259,10 @@ int fs_output_finish(fs_output *o, fs_sim *s, int rc_run, const char *msg, doubl
     CM_TRY(cm_atomic_commit(o->steps_tmp, o->steps_path, &o->io));
     o->io_s += cm_wall_s() - t0;
     /* summary.json */
-    const fs_counters *k = fs_sim_counters(s);
     cm_json *j;
     CM_TRY(cm_json_create(&j));
     ex_summary_begin_run(j, "flowsim", rc_run, msg); /* the keys: exchange/summary.c's schema */
-    cm_json_str(j, "version", HBSIM_VERSION);
-    cm_json_str(j, "scene", m->scene_name);
-    cm_json_begin_object(j, "wall_s");
-    cm_json_num(j, "total", wall_total);
-    cm_json_num(j, "flow", k->wall_newton_s);
-    cm_json_num(j, "io", o->io_s);
-    cm_json_num(j, "jacobian", k->wall_jacobian_s);
-    cm_json_num(j, "linear_solve", k->wall_linear_s);
-    cm_json_end_object(j);
-    cm_json_begin_object(j, "counts");
-    cm_json_int(j, "steps", k->steps);
-    cm_json_int(j, "newton_iterations", k->newton);
-    cm_json_int(j, "dt_cuts", k->cuts);
-    cm_json_int(j, "phase_switches", k->switches);
-    cm_json_int(j, "oscillation_locks", k->oscillation_locks);
-    cm_json_int(j, "cells", m->n_cells);
-    cm_json_end_object(j);
-    cm_json_begin_object(j, "balance_rel");
-    for (int q = 0; q < m->neq; q++) cm_json_num(j, fs_equation_name(m, q), k->balance_step_worst[q]);
-    cm_json_end_object(j);
-    cm_json_begin_object(j, "balance_cumulative_rel");
-    for (int q = 0; q < m->neq; q++) cm_json_num(j, fs_equation_name(m, q), k->balance_cum[q]);
-    cm_json_end_object(j);
+    fs_output_summary_run(j, m, s, wall_total, o->io_s);
     if (o->n_err) {
         cm_json_begin_object(j, "error");
         for (int i = 0; i < o->n_err; i++) {
@@ -256,17 +275,8 @@ int fs_output_finish(fs_output *o, fs_sim *s, int rc_run, const char *msg, doubl
     }
     cm_json_begin_object(j, "results");
     cm_json_num(j, "time_final_s", fs_sim_time(s));
-    for (int i = 0; i < m->n_mon; i++) {
-        const fs_sec *v = fs_sim_sec(s, m->mon[i].cell);
-        char key[160];
-        snprintf(key, sizeof key, "%s_pressure_gas_pa", m->mon[i].name); cm_json_num(j, key, v->p_g);
-        if (m->heat) { snprintf(key, sizeof key, "%s_temperature_k", m->mon[i].name); cm_json_num(j, key, v->t); }
-        if (m->hydrate) { snprintf(key, sizeof key, "%s_sat_hydrate", m->mon[i].name); cm_json_num(j, key, v->s[FS_H]); }
-        if (m->ice) { snprintf(key, sizeof key, "%s_sat_ice", m->mon[i].name); cm_json_num(j, key, v->s[FS_I]); }
-        if (m->salt) { snprintf(key, sizeof key, "%s_x_salt", m->mon[i].name); cm_json_num(j, key, v->x_s); }
-        snprintf(key, sizeof key, "%s_state", m->mon[i].name);
-        cm_json_str(j, key, fs_state_name(fs_state_reported(m, fs_sim_cell_state(s, m->mon[i].cell), v)));
-    }
+    for (int i = 0; i < m->n_mon; i++)
+        fs_output_monitor_json(j, m, i, fs_sim_sec(s, m->mon[i].cell), fs_sim_cell_state(s, m->mon[i].cell));
     cm_json_end_object(j);
     if (o->prod) fs_production_json(o->prod, j);
     rc = ex_summary_publish(j, o->summary, &o->io);

@@ -14,6 +14,7 @@
 
 #include "fs_sim.h"
 #include "common/fsutil.h"
+#include "common/json.h"
 #include "fs_production.h"
 
 typedef struct fs_output fs_output;
@@ -35,5 +36,12 @@ const fs_production *fs_output_production(const fs_output *o);
 double fs_output_io_s(const fs_output *o);
 /* Verification error norms to put into summary.json (name, l2_rel, linf_rel). */
 int fs_output_add_error(fs_output *o, const char *name, double l2_rel, double linf_rel);
+/* The summary.json members every flowsim run writes after ex_summary_begin_run (exchange/
+ * summary.c's schema): version, scene, wall_s, counts, balance_rel, balance_cumulative_rel.
+ * Shared by the serial output and the MPI flavour's rank 0 (flowsim/mpi_output.c). */
+void fs_output_summary_run(cm_json *j, const fs_model *m, const fs_sim *s, double wall_total_s, double io_s);
+/* Monitor i's keys in summary.json's "results": gas pressure, T, S_H, S_I, salt (those the
+ * physics has) and the phase state's name; v and state: the monitor cell's. */
+void fs_output_monitor_json(cm_json *j, const fs_model *m, int i, const fs_sec *v, int state);
 
 #endif

@@ -1,5 +1,6 @@
 /* mpi_output.c - the MPI flavour's output folder (see mpi_output.h). */
 #include "flowsim/mpi_output.h"
+#include "flowsim/fs_output.h"
 #include "flowsim/fs_production.h"
 #include "flowsim/fs_state.h"
 #include "common/fsutil.h"
@@ -277,46 +278,16 @@ int fs_mpi_output_fields(fs_mpi_output *o, fs_sim *s)
 static int summary_rank0(fs_mpi_output *o, fs_sim *s, int rc_run, const char *msg, double wall_total)
 {
     const fs_model *m = o->m;
-    const fs_counters *k = fs_sim_counters(s);
     cm_json *j;
     CM_TRY(cm_json_create(&j));
     ex_summary_begin_run(j, "flowsim", rc_run, msg);
-    cm_json_str(j, "version", HBSIM_VERSION);
-    cm_json_str(j, "scene", m->scene_name);
-    cm_json_begin_object(j, "wall_s");
-    cm_json_num(j, "total", wall_total);
-    cm_json_num(j, "flow", k->wall_newton_s);
-    cm_json_num(j, "io", o->io_s);
-    cm_json_num(j, "jacobian", k->wall_jacobian_s);
-    cm_json_num(j, "linear_solve", k->wall_linear_s);
-    cm_json_end_object(j);
-    cm_json_begin_object(j, "counts");
-    cm_json_int(j, "steps", k->steps);
-    cm_json_int(j, "newton_iterations", k->newton);
-    cm_json_int(j, "dt_cuts", k->cuts);
-    cm_json_int(j, "phase_switches", k->switches);
-    cm_json_int(j, "oscillation_locks", k->oscillation_locks);
-    cm_json_int(j, "cells", m->n_cells);
-    cm_json_end_object(j);
-    cm_json_begin_object(j, "balance_rel");
-    for (int q = 0; q < m->neq; q++) cm_json_num(j, fs_equation_name(m, q), k->balance_step_worst[q]);
-    cm_json_end_object(j);
-    cm_json_begin_object(j, "balance_cumulative_rel");
-    for (int q = 0; q < m->neq; q++) cm_json_num(j, fs_equation_name(m, q), k->balance_cum[q]);
-    cm_json_end_object(j);
+    fs_output_summary_run(j, m, s, wall_total, o->io_s);
     cm_json_begin_object(j, "results");
     cm_json_num(j, "time_final_s", fs_sim_time(s));
     for (int i = 0; i < m->n_mon; i++) {
         int st;
         const fs_sec *v = mon_sec(o, i, &st);
-        char key[160];
-        snprintf(key, sizeof key, "%s_pressure_gas_pa", m->mon[i].name); cm_json_num(j, key, v->p_g);
-        if (m->heat) { snprintf(key, sizeof key, "%s_temperature_k", m->mon[i].name); cm_json_num(j, key, v->t); }
-        if (m->hydrate) { snprintf(key, sizeof key, "%s_sat_hydrate", m->mon[i].name); cm_json_num(j, key, v->s[FS_H]); }
-        if (m->ice) { snprintf(key, sizeof key, "%s_sat_ice", m->mon[i].name); cm_json_num(j, key, v->s[FS_I]); }
-        if (m->salt) { snprintf(key, sizeof key, "%s_x_salt", m->mon[i].name); cm_json_num(j, key, v->x_s); }
-        snprintf(key, sizeof key, "%s_state", m->mon[i].name);
-        cm_json_str(j, key, fs_state_name(fs_state_reported(m, st, v)));
+        fs_output_monitor_json(j, m, i, v, st);
     }
     cm_json_end_object(j);
     if (o->prod) fs_production_json(o->prod, j);
