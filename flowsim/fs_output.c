@@ -79,6 +79,33 @@ static int to_ex_mesh(const cm_mesh *cm, ex_mesh *em)
     return CM_OK;
 }
 
+void fs_output_history_header(FILE *hist, FILE *steps, const fs_model *m)
+{
+    fprintf(hist, "time_s");
+    for (int i = 0; i < m->n_mon; i++) {
+        const char *nm = m->mon[i].name;
+        fprintf(hist, ",%s_pressure_gas_pa,%s_pressure_aqueous_pa", nm, nm);
+        if (m->heat) fprintf(hist, ",%s_temperature_k", nm);
+        fprintf(hist, ",%s_sat_aqueous,%s_sat_gas", nm, nm);
+        if (m->hydrate) fprintf(hist, ",%s_sat_hydrate", nm);
+        if (m->ice) fprintf(hist, ",%s_sat_ice", nm);
+        fprintf(hist, ",%s_state", nm);
+    }
+    if (fs_production_reported(m)) fs_production_csv_header(m, hist);
+    fprintf(hist, "\n");
+    fprintf(steps, "step,time_s,dt_s,newton_total,cuts_total,switches_total\n");
+}
+
+void fs_output_history_monitor(FILE *hist, const fs_model *m, const fs_sec *v, int state)
+{
+    fprintf(hist, ",%.10g,%.10g", v->p_g, v->p_a);
+    if (m->heat) fprintf(hist, ",%.10g", v->t);
+    fprintf(hist, ",%.8g,%.8g", v->s[FS_A], v->s[FS_G]);
+    if (m->hydrate) fprintf(hist, ",%.8g", v->s[FS_H]);
+    if (m->ice) fprintf(hist, ",%.8g", v->s[FS_I]);
+    fprintf(hist, ",%s", fs_state_name(fs_state_reported(m, state, v)));
+}
+
 int fs_output_create(const fs_model *m, const char *dir, const cm_io *io, fs_output **out)
 {
     *out = NULL;
@@ -112,19 +139,7 @@ int fs_output_create(const fs_model *m, const char *dir, const cm_io *io, fs_out
     o->hist = fopen(o->hist_tmp, "w");
     o->steps = fopen(o->steps_tmp, "w");
     if (!o->hist || !o->steps) { fs_output_free(o); CM_FAIL(CM_ERR_IO, "cannot create logs in %s", dir); }
-    fprintf(o->hist, "time_s");
-    for (int i = 0; i < m->n_mon; i++) {
-        const char *nm = m->mon[i].name;
-        fprintf(o->hist, ",%s_pressure_gas_pa,%s_pressure_aqueous_pa", nm, nm);
-        if (m->heat) fprintf(o->hist, ",%s_temperature_k", nm);
-        fprintf(o->hist, ",%s_sat_aqueous,%s_sat_gas", nm, nm);
-        if (m->hydrate) fprintf(o->hist, ",%s_sat_hydrate", nm);
-        if (m->ice) fprintf(o->hist, ",%s_sat_ice", nm);
-        fprintf(o->hist, ",%s_state", nm);
-    }
-    if (fs_production_reported(m)) fs_production_csv_header(m, o->hist);
-    fprintf(o->hist, "\n");
-    fprintf(o->steps, "step,time_s,dt_s,newton_total,cuts_total,switches_total\n");
+    fs_output_history_header(o->hist, o->steps, m);
     *out = o;
     return CM_OK;
 }
@@ -133,15 +148,8 @@ static void hist_row(fs_output *o, fs_sim *s)
 {
     const fs_model *m = o->m;
     fprintf(o->hist, "%.10g", fs_sim_time(s));
-    for (int i = 0; i < m->n_mon; i++) {
-        const fs_sec *v = fs_sim_sec(s, m->mon[i].cell);
-        fprintf(o->hist, ",%.10g,%.10g", v->p_g, v->p_a);
-        if (m->heat) fprintf(o->hist, ",%.10g", v->t);
-        fprintf(o->hist, ",%.8g,%.8g", v->s[FS_A], v->s[FS_G]);
-        if (m->hydrate) fprintf(o->hist, ",%.8g", v->s[FS_H]);
-        if (m->ice) fprintf(o->hist, ",%.8g", v->s[FS_I]);
-        fprintf(o->hist, ",%s", fs_state_name(fs_state_reported(m, fs_sim_cell_state(s, m->mon[i].cell), v)));
-    }
+    for (int i = 0; i < m->n_mon; i++)
+        fs_output_history_monitor(o->hist, m, fs_sim_sec(s, m->mon[i].cell), fs_sim_cell_state(s, m->mon[i].cell));
     if (fs_production_reported(m)) fs_production_csv_row(o->prod, o->hist);
     fprintf(o->hist, "\n");
 }

@@ -17,6 +17,8 @@
 #include "common/json.h"
 #include "fs_production.h"
 
+#include <stdio.h>
+
 typedef struct fs_output fs_output;
 
 /* io: the options of every file the output writes (common/fsutil.h; copied; NULL: durable). */
@@ -36,6 +38,10 @@ const fs_production *fs_output_production(const fs_output *o);
 double fs_output_io_s(const fs_output *o);
 /* Verification error norms to put into summary.json (name, l2_rel, linf_rel). */
 int fs_output_add_error(fs_output *o, const char *name, double l2_rel, double linf_rel);
+/* history.csv's and steps.csv's header lines, and one monitor's history.csv columns (v and
+ * state: the monitor cell's); shared with the MPI flavour's rank 0 (flowsim/mpi_output.c). */
+void fs_output_history_header(FILE *hist, FILE *steps, const fs_model *m);
+void fs_output_history_monitor(FILE *hist, const fs_model *m, const fs_sec *v, int state);
 /* The summary.json members every flowsim run writes after ex_summary_begin_run (exchange/
  * summary.c's schema): version, scene, wall_s, counts, balance_rel, balance_cumulative_rel.
  * Shared by the serial output and the MPI flavour's rank 0 (flowsim/mpi_output.c). */

@@ -104,19 +104,7 @@ static int create_rank0(fs_mpi_output *o)
     o->steps = fopen(o->steps_tmp, "w");
     if (!o->hist || !o->steps) CM_FAIL(CM_ERR_IO, "cannot create logs in %s", o->dir);
     /* fs_output.c's columns */
-    fprintf(o->hist, "time_s");
-    for (int i = 0; i < m->n_mon; i++) {
-        const char *nm = m->mon[i].name;
-        fprintf(o->hist, ",%s_pressure_gas_pa,%s_pressure_aqueous_pa", nm, nm);
-        if (m->heat) fprintf(o->hist, ",%s_temperature_k", nm);
-        fprintf(o->hist, ",%s_sat_aqueous,%s_sat_gas", nm, nm);
-        if (m->hydrate) fprintf(o->hist, ",%s_sat_hydrate", nm);
-        if (m->ice) fprintf(o->hist, ",%s_sat_ice", nm);
-        fprintf(o->hist, ",%s_state", nm);
-    }
-    if (fs_production_reported(m)) fs_production_csv_header(m, o->hist);
-    fprintf(o->hist, "\n");
-    fprintf(o->steps, "step,time_s,dt_s,newton_total,cuts_total,switches_total\n");
+    fs_output_history_header(o->hist, o->steps, m);
     return CM_OK;
 }
 
@@ -177,12 +165,7 @@ int fs_mpi_output_step(fs_mpi_output *o, fs_sim *s, double dt_last)
     for (int i = 0; i < m->n_mon; i++) {
         int st;
         const fs_sec *v = mon_sec(o, i, &st);
-        fprintf(o->hist, ",%.10g,%.10g", v->p_g, v->p_a);
-        if (m->heat) fprintf(o->hist, ",%.10g", v->t);
-        fprintf(o->hist, ",%.8g,%.8g", v->s[FS_A], v->s[FS_G]);
-        if (m->hydrate) fprintf(o->hist, ",%.8g", v->s[FS_H]);
-        if (m->ice) fprintf(o->hist, ",%.8g", v->s[FS_I]);
-        fprintf(o->hist, ",%s", fs_state_name(fs_state_reported(m, st, v)));
+        fs_output_history_monitor(o->hist, m, v, st);
     }
     if (fs_production_reported(m) && o->prod) fs_production_csv_row(o->prod, o->hist);
     fprintf(o->hist, "\n");

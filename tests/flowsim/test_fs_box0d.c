@@ -153,30 +153,8 @@ static void advance(const box *b, double *M, double x[3], double t0, double t1)
     }
 }
 
-#define NROW 4096
-typedef struct { int n; double t[NROW], p[NROW], T[NROW], sh[NROW], sg[NROW]; char st[NROW][8]; } rows;
-
-static void read_hist(const char *dir, rows *r)
-{
-    char path[1100];
-    snprintf(path, sizeof path, "%s/history.csv", dir);
-    FILE *f = fopen(path, "r");
-    CHECK_MSG(f != NULL, "cannot open %s", path);
-    static char line[4096];
-    CHECK(fgets(line, sizeof line, f));
-    CHECK_HAS(line, "time_s,BOX_pressure_gas_pa,BOX_pressure_aqueous_pa,BOX_temperature_k,BOX_sat_aqueous,"
-                    "BOX_sat_gas,BOX_sat_hydrate,BOX_sat_ice,BOX_state");
-    r->n = 0;
-    while (fgets(line, sizeof line, f) && r->n < NROW) {
-        double pa, sa, si;
-        int k = r->n;
-        if (sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%7[A-Za-z]", &r->t[k], &r->p[k], &pa, &r->T[k], &sa,
-                   &r->sg[k], &r->sh[k], &si, r->st[k]) == 9)
-            r->n++;
-    }
-    fclose(f);
-    CHECK(r->n > 10);
-}
+typedef fs_test_rows rows;
+static void read_hist(const char *dir, rows *r) { fs_test_read_box_history(dir, r, 10); }
 
 /* flowsim on the one-cell box with dt_max, the 0-D model at the same output times: the
  * largest differences in T, S_H, S_G and the relative one in P. */
@@ -274,7 +252,7 @@ TEST(fs_box0d_closed_box_matches_lumped_model)
  * 275-286 K) x that spread + 2e-3 (measured 1.2e-2); the average hydrate within 2e-3 relative
  * (first order in dt, and the well cell's mobility split differing from the average's;
  * measured -8.5e-4). 2.6 s. */
-typedef struct { int n; double t[NROW], pw[NROW], pf[NROW], tw[NROW], tf[NROW]; char sw[NROW][8], sf[NROW][8]; } rows2;
+typedef struct { int n; double t[FS_TEST_NROW], pw[FS_TEST_NROW], pf[FS_TEST_NROW], tw[FS_TEST_NROW], tf[FS_TEST_NROW]; char sw[FS_TEST_NROW][8], sf[FS_TEST_NROW][8]; } rows2;
 
 static void read_hist2(const char *dir, rows2 *r)
 {
@@ -288,7 +266,7 @@ static void read_hist2(const char *dir, rows2 *r)
                     "WELL_sat_gas,WELL_sat_hydrate,WELL_sat_ice,WELL_state,FAR_pressure_gas_pa,FAR_pressure_aqueous_pa,"
                     "FAR_temperature_k");
     r->n = 0;
-    while (fgets(line, sizeof line, f) && r->n < NROW) {
+    while (fgets(line, sizeof line, f) && r->n < FS_TEST_NROW) {
         double d[6];
         int k = r->n;
         if (sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%7[A-Za-z],%lf,%lf,%lf,%lf,%lf,%lf,%lf,%7[A-Za-z]", &r->t[k],

@@ -175,30 +175,8 @@ static void invert(const fs_model *m, int gsh, double x[3], double mw, double mm
 
 /* ---- history --------------------------------------------------------------------- */
 
-#define NROW 4096
-typedef struct { int n; double t[NROW], p[NROW], T[NROW], sa[NROW], sg[NROW], sh[NROW], si[NROW]; char st[NROW][8]; } rows;
-
-static void read_hist(const char *dir, rows *r)
-{
-    char path[1100];
-    snprintf(path, sizeof path, "%s/history.csv", dir);
-    FILE *f = fopen(path, "r");
-    CHECK_MSG(f != NULL, "cannot open %s", path);
-    static char line[4096];
-    CHECK(fgets(line, sizeof line, f));
-    CHECK_HAS(line, "time_s,BOX_pressure_gas_pa,BOX_pressure_aqueous_pa,BOX_temperature_k,BOX_sat_aqueous,"
-                    "BOX_sat_gas,BOX_sat_hydrate,BOX_sat_ice,BOX_state");
-    r->n = 0;
-    while (fgets(line, sizeof line, f) && r->n < NROW) {
-        double pa;
-        int k = r->n;
-        if (sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%7[A-Za-z]", &r->t[k], &r->p[k], &pa, &r->T[k], &r->sa[k],
-                   &r->sg[k], &r->sh[k], &r->si[k], r->st[k]) == 9)
-            r->n++;
-    }
-    fclose(f);
-    CHECK(r->n > 5);
-}
+typedef fs_test_rows rows;
+static void read_hist(const char *dir, rows *r) { fs_test_read_box_history(dir, r, 5); }
 
 /* Every history row: saturations sum to 1; AGH on its line P_G = P_eq(T); GsH without
  * water, inside the stability zone P_G >= P_eq(T). Returns the state path ("AGH>GsH"). */

@@ -38,4 +38,37 @@ static inline size_t fs_test_box_grdecl(char *text, size_t n)
     return o;
 }
 
+/* The history.csv of a one-monitor (BOX) run with heat, hydrate and ice: time, gas pressure,
+ * temperature, the four saturations and the state name, row by row; more than min_rows
+ * rows asserted. */
+#define FS_TEST_NROW 4096
+typedef struct {
+    int n;
+    double t[FS_TEST_NROW], p[FS_TEST_NROW], T[FS_TEST_NROW], sa[FS_TEST_NROW], sg[FS_TEST_NROW], sh[FS_TEST_NROW],
+        si[FS_TEST_NROW];
+    char st[FS_TEST_NROW][8];
+} fs_test_rows;
+
+static inline void fs_test_read_box_history(const char *dir, fs_test_rows *r, int min_rows)
+{
+    char path[1100];
+    snprintf(path, sizeof path, "%s/history.csv", dir);
+    FILE *f = fopen(path, "r");
+    CHECK_MSG(f != NULL, "cannot open %s", path);
+    static char line[4096];
+    CHECK(fgets(line, sizeof line, f));
+    CHECK_HAS(line, "time_s,BOX_pressure_gas_pa,BOX_pressure_aqueous_pa,BOX_temperature_k,BOX_sat_aqueous,"
+                    "BOX_sat_gas,BOX_sat_hydrate,BOX_sat_ice,BOX_state");
+    r->n = 0;
+    while (fgets(line, sizeof line, f) && r->n < FS_TEST_NROW) {
+        double pa;
+        int k = r->n;
+        if (sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%7[A-Za-z]", &r->t[k], &r->p[k], &pa, &r->T[k], &r->sa[k],
+                   &r->sg[k], &r->sh[k], &r->si[k], r->st[k]) == 9)
+            r->n++;
+    }
+    fclose(f);
+    CHECK(r->n > min_rows);
+}
+
 #endif
