@@ -154,6 +154,13 @@ void cm_json_str(cm_json *j, const char *key, const char *v) { member(j, key); p
 
 const char *cm_json_text(const cm_json *j) { return j->buf; }
 
+int cm_json_state(const cm_json *j)
+{
+    if (j->failed == 1) return CM_ERR_NOMEM;
+    if (j->failed == 2 || j->depth != 0) return CM_ERR_INTERNAL;
+    return CM_OK;
+}
+
 int cm_json_write(const cm_json *j, const char *path, const cm_io *io)
 {
     if (j->failed == 1) CM_FAIL(CM_ERR_NOMEM, "json: out of memory writing %s", path);

@@ -39,6 +39,10 @@ const char *cm_json_text(const cm_json *j);
 /* CM_ERR_NOMEM if any append failed, CM_ERR_INTERNAL if nesting is unbalanced,
  * else publish to path atomically (temp + rename). */
 int cm_json_write(const cm_json *j, const char *path, const cm_io *io);
+/* The writer's own state, without parsing its text: CM_ERR_NOMEM if any append failed,
+ * CM_ERR_INTERNAL if a begin has no end (or an end no begin), else CM_OK (the text is then
+ * JSON: the writer escapes strings and prints only finite numbers, null, true, false). */
+int cm_json_state(const cm_json *j);
 
 /* ---- reader ---- */
 typedef struct cm_json_doc cm_json_doc;

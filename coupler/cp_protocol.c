@@ -9,6 +9,7 @@
 #include "exchange/summary.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -329,19 +330,26 @@ int cp_protocol_flow(cp_protocol *pr, const cp_flow_call *fc, cp_progress *acc)
     return CM_OK;
 }
 
-/* A batch file: temporary name and rename (no reader sees half of it) but no fsync, unlike
- * cm_write_file_atomic(): nothing is resumed from it, and each call has its own. */
+/* A batch file, written in place: mechsim reads it only after the line naming it is sent,
+ * when it is whole, and nothing is resumed from it (each call has its own name), so neither
+ * an fsync nor a temporary name and a rename: a create and a write, one metadata change on
+ * the file system a call instead of two (a rename waits on ext4's journal: 0.01-16 ms each,
+ * perf trace at load 7). A failed write removes the file. */
 static int write_scratch(const char *path, const char *text, size_t len)
 {
-    char tmp[CP_PATHN + 32];
-    cp_sfmt(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
     errno = 0;
-    FILE *f = fopen(tmp, "w");
-    int ok = f && fwrite(text, 1, len, f) == len;
-    if (f && fclose(f) != 0) ok = 0;
-    if (ok && rename(tmp, path) == 0) return CM_OK;
+    int fd = open(path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    int ok = fd >= 0;
+    for (size_t at = 0; ok && at < len;) {
+        ssize_t k = write(fd, text + at, len - at);
+        if (k < 0 && errno == EINTR) continue;
+        if (k <= 0) ok = 0;
+        else at += (size_t)k;
+    }
+    if (fd >= 0 && close(fd) != 0) ok = 0;
+    if (ok) return CM_OK;
     int e = errno;
-    unlink(tmp);
+    if (fd >= 0) unlink(path);
     CM_FAIL(CM_ERR_IO, "cannot write %s: %s", path, e ? strerror(e) : "write failed");
 }
 

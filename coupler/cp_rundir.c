@@ -21,12 +21,18 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#define HIST_UNKNOWN ((size_t)-1)
+
 struct cp_rundir {
     char run[CP_PATHN];
     int lock_fd;             /* RUN/.lock, flock'ed for the session's life (-1: none) */
     cp_progress commit;      /* the record as the last progress.json written holds it */
     char *hist;              /* history.csv as it is to be written */
     size_t hist_len, hist_cap;
+    /* how many of hist's bytes history.csv holds as this session last wrote them (its
+     * size then); HIST_UNKNOWN: not known (a new session, a resume, a cut back), so the next
+     * write is whole */
+    size_t hist_disk;
     /* the last durable checkpoint (checkpoint.json): its state and SAV are kept until the
      * next checkpoint is durable ("": none known); its wall clock and step */
     char ckpt_flow[256], ckpt_sav[256];
@@ -42,6 +48,7 @@ int cp_rundir_create(const char *run, cp_rundir **out)
     if (!d) CM_FAIL(CM_ERR_NOMEM, "out of memory");
     cp_sfmt(d->run, sizeof d->run, "%s", run);
     d->lock_fd = -1;
+    d->hist_disk = HIST_UNKNOWN;
     *out = d;
     return CM_OK;
 }
@@ -84,6 +91,23 @@ void cp_rm_tree(const char *path)
     } else {
         unlink(path);
     }
+}
+
+/* The entries of folder path removed, the folder kept (created when missing): no rmdir and
+ * mkdir of it, each a journal transaction on ext4 (rmdir of work/ measured 0.16-8 ms a
+ * step, perf trace at load 7, against ~0.01 ms for the readdir of an empty folder). */
+static void empty_dir(const char *path)
+{
+    DIR *dd = opendir(path);
+    if (!dd) { cm_mkdir_p(path); cm_error_clear(); return; }
+    struct dirent *e;
+    while ((e = readdir(dd))) {
+        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+        char sub[CP_PATHN];
+        cp_sfmt(sub, sizeof sub, "%s/%s", path, e->d_name);
+        cp_rm_tree(sub);
+    }
+    closedir(dd);
 }
 
 int cp_copy_file(const char *from, const char *to)
@@ -603,13 +627,44 @@ void cp_rundir_hist_header(cp_rundir *d, const cp_config *c)
     cp_rundir_hist_add(d, "\n");
 }
 
-int cp_rundir_hist_write(const cp_rundir *d) { return cp_rundir_hist_write_io(d, NULL); }
+int cp_rundir_hist_write(cp_rundir *d) { return cp_rundir_hist_write_io(d, NULL); }
 
-int cp_rundir_hist_write_io(const cp_rundir *d, const cm_io *io)
+/* The rows after the hist_disk bytes this session last wrote appended in place, when the file
+ * still has exactly those bytes' length (1) ; 0: not possible, write it whole. A step's row
+ * so costs a write instead of a temporary file and a rename over history.csv, which on ext4
+ * (auto_da_alloc) starts the new file's write-back and waits on the journal: 0.35-6.7 ms a
+ * step measured (perf trace and strace at load 7). A row cut short by a kill or a full disk
+ * lies past the committed bytes progress.json records (history_bytes), which a resume or
+ * cp_rundir_back_to_commit cuts away, as it drops a whole uncommitted row. */
+static int hist_append(cp_rundir *d, const char *path)
+{
+    if (d->hist_disk == HIST_UNKNOWN || d->hist_disk > d->hist_len) return 0;
+    int fd = open(path, O_WRONLY | O_CLOEXEC);
+    if (fd < 0) return 0;
+    struct stat st;
+    int ok = fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && (size_t)st.st_size == d->hist_disk;
+    size_t at = d->hist_disk;
+    while (ok && at < d->hist_len) {
+        ssize_t k = pwrite(fd, d->hist + at, d->hist_len - at, (off_t)at);
+        if (k < 0 && errno == EINTR) continue;
+        if (k <= 0) ok = 0;
+        else at += (size_t)k;
+    }
+    if (close(fd) != 0) ok = 0;
+    if (!ok) d->hist_disk = HIST_UNKNOWN; /* what the file holds now is not known */
+    else d->hist_disk = d->hist_len;
+    return ok;
+}
+
+int cp_rundir_hist_write_io(cp_rundir *d, const cm_io *io)
 {
     char path[CP_PATHN];
     cp_rundir_rel(d, "history.csv", path, sizeof path);
-    return cm_write_file_atomic(path, d->hist ? d->hist : "", d->hist_len, io);
+    /* durable (the session's first and last writes): whole, atomically, synced */
+    if (io && !io->durable && hist_append(d, path)) return CM_OK;
+    int rc = cm_write_file_atomic(path, d->hist ? d->hist : "", d->hist_len, io);
+    d->hist_disk = rc == CM_OK ? d->hist_len : HIST_UNKNOWN;
+    return rc;
 }
 
 void cp_rundir_hist_mark(const cp_rundir *d, cp_progress *p)
@@ -631,6 +686,7 @@ int cp_rundir_hist_load(cp_rundir *d, const cp_progress *p)
     char *t = NULL;
     size_t len = 0;
     d->hist_len = 0;
+    d->hist_disk = HIST_UNKNOWN;
     if (cm_read_file(path, &t, &len) != CM_OK)
         CM_FAIL(CM_ERR_INPUT, "cannot resume %s: %s is missing or unreadable (progress.json records step %ld)", d->run,
                 path, last);
@@ -831,8 +887,7 @@ void cp_rundir_after_commit(const cp_rundir *d, const cp_progress *old, const cp
     unlink_unless(d, old->flow_state, keep, 4);
     if (old->step > 0) unlink_unless(d, old->mech_sav, keep, 4);
     cp_rundir_rel(d, "work", dd, sizeof dd);
-    cp_rm_tree(dd);
-    cm_mkdir_p(dd);
+    empty_dir(dd);
     if (keep_last) {
         for (int q = 0; q < max_iter + 1; q++) {
             if (q == k) continue;
@@ -872,6 +927,7 @@ void cp_rundir_back_to_commit(cp_rundir *d, cp_progress *p, int quiet)
             fprintf(stderr, "coupler: cannot cut %s back to its committed rows\n", path);
     }
     if (p->hist_bytes >= 0 && (size_t)p->hist_bytes <= d->hist_len) d->hist_len = (size_t)p->hist_bytes;
+    d->hist_disk = HIST_UNKNOWN;
     cp_sfmt(r, sizeof r, "state/flow_%06ld.h5", p->step + 1);
     cp_rundir_rel(d, r, path, sizeof path);
     unlink(path);

@@ -146,14 +146,19 @@ int cp_rundir_resume_check(const cp_rundir *d, const cp_progress *p, const cp_co
 /* The scene copy against the hash recorded ("" recorded: CM_OK). */
 int cp_rundir_scene_check(const cp_rundir *d, const cp_progress *p);
 
-/* ---- history.csv (kept in memory, written whole and atomically) */
+/* ---- history.csv (kept in memory; written whole and atomically, or, atomic only and the
+ * file as this session left it, its new rows appended: see cp_rundir_hist_write_io) */
 void cp_rundir_hist_add(cp_rundir *d, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* The header row for the scene's monitors and wells. */
 void cp_rundir_hist_header(cp_rundir *d, const cp_config *c);
-int cp_rundir_hist_write(const cp_rundir *d);
+int cp_rundir_hist_write(cp_rundir *d);
 /* The same with the writer's options (io->durable = 0: atomic only; a checkpoint makes it
- * durable with the step's files, cp_rundir_commit). */
-int cp_rundir_hist_write_io(const cp_rundir *d, const cm_io *io);
+ * durable with the step's files, cp_rundir_commit). Atomic only, when history.csv still has
+ * the length this session last wrote, the rows after those bytes are appended in place
+ * instead (no temporary file, no rename): a reader may then see a row being written, and a
+ * row cut short (a kill, a full disk) lies after the bytes progress.json commits, which
+ * cp_rundir_hist_load and cp_rundir_back_to_commit cut away. */
+int cp_rundir_hist_write_io(cp_rundir *d, const cm_io *io);
 /* The committed rows of p's step (see the contract). */
 int cp_rundir_hist_load(cp_rundir *d, const cp_progress *p);
 /* Record the rows so far in p (history_bytes and its hash). */

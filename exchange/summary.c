@@ -436,32 +436,25 @@ void ex_summary_begin_run(cm_json *j, const char *program, int status, const cha
     cm_json_str(j, "message", status == CM_OK || !message ? "" : message);
 }
 
-int ex_summary_publish(cm_json *j, const char *path, const cm_io *io)
-{
-    char *out = NULL;
-    size_t len = 0;
-    CM_TRY(ex_summary_publish_text(j, path, &out, &len));
-    int rc = cm_write_file_atomic(path, out, len, io);
-    free(out);
-    return rc;
-}
-
-int ex_summary_publish_text(cm_json *j, const char *what, char **text_out, size_t *len_out)
+/* The text with its final newline, the object closed; check: parsed and checked against the
+ * schema first (a violation is a writer bug: CM_ERR_INTERNAL naming the key). */
+static int finish_text(cm_json *j, const char *path, int check, char **text_out, size_t *len_out)
 {
     *text_out = NULL;
     *len_out = 0;
-    const char *path = what;
     cm_json_end_object(j);
     const char *text = cm_json_text(j);
-    cm_json_doc *d = NULL;
-    int rc = cm_json_parse(text, strlen(text), path, &d);
-    if (!rc) rc = ex_summary_check(d);
-    cm_json_doc_free(d);
-    if (rc == CM_ERR_FORMAT) CM_FAIL(CM_ERR_INTERNAL, "writing %s: %s", path, cm_error_msg());
-    if (rc) return rc;
-    /* the text just parsed is JSON (a failed append or an unbalanced nesting would not have
-     * parsed), so it is published as cm_json_write() would, without its second parse (a
-     * mechsim summary: ~1.1M instructions a call, callgrind) */
+    int rc = cm_json_state(j);
+    if (rc == CM_ERR_INTERNAL) CM_FAIL(CM_ERR_INTERNAL, "writing %s: unbalanced JSON nesting", path);
+    if (rc) CM_FAIL(rc, "out of memory writing %s", path);
+    if (check) {
+        cm_json_doc *d = NULL;
+        rc = cm_json_parse(text, strlen(text), path, &d);
+        if (!rc) rc = ex_summary_check(d);
+        cm_json_doc_free(d);
+        if (rc == CM_ERR_FORMAT) CM_FAIL(CM_ERR_INTERNAL, "writing %s: %s", path, cm_error_msg());
+        if (rc) return rc;
+    }
     size_t len = strlen(text);
     char *out = malloc(len + 2);
     if (!out) CM_FAIL(CM_ERR_NOMEM, "out of memory writing %s", path);
@@ -471,6 +464,26 @@ int ex_summary_publish_text(cm_json *j, const char *what, char **text_out, size_
     *text_out = out;
     *len_out = len + 1;
     return CM_OK;
+}
+
+int ex_summary_publish(cm_json *j, const char *path, const cm_io *io)
+{
+    char *out = NULL;
+    size_t len = 0;
+    CM_TRY(finish_text(j, path, 1, &out, &len));
+    int rc = cm_write_file_atomic(path, out, len, io);
+    free(out);
+    return rc;
+}
+
+int ex_summary_publish_text(cm_json *j, const char *what, char **text_out, size_t *len_out)
+{
+    /* on the serve channel the reader checks: the coupler parses every summary it receives
+     * against this schema before it uses it or writes it to logs/ (ex_summary_parse), so a
+     * second parse here (jansson plus the check: ~0.5M instructions a mechsim summary,
+     * callgrind; the worker's time outside its reported wall, i.e. the call's "spawn")
+     * would check the same bytes twice */
+    return finish_text(j, what, 0, text_out, len_out);
 }
 
 int ex_summary_scene_produces(const cm_scene *sc)

@@ -22,7 +22,8 @@
  * Writing: the child writes its keys with common/json.h between ex_summary_begin() and
  * ex_summary_publish(); publish checks the text against the schema and refuses to write a
  * summary that violates it (CM_ERR_INTERNAL naming the key: a writer bug), so a key the
- * coupler needs cannot go missing silently.
+ * coupler needs cannot go missing silently. A summary sent on a serve channel
+ * (ex_summary_publish_text) is checked by its reader instead, the coupler, once.
  * Reading: ex_summary_read() parses (common/json.h, Jansson) and checks; a missing required
  * key, a key of the wrong type or an unknown key is CM_ERR_FORMAT naming the file and the key.
  */
@@ -122,8 +123,11 @@ void ex_summary_begin(cm_json *j, const char *program, int status, const char *m
 /* The same for flowsim run's DIR/summary.json (schema EX_RUN_SUMMARY_SCHEMA). */
 void ex_summary_begin_run(cm_json *j, const char *program, int status, const char *message);
 int ex_summary_publish(cm_json *j, const char *path, const cm_io *io);
-/* The same check, the text (with its final newline, malloc'ed) handed over instead of
- * written: a serve line's `--summary -` (exchange/cmdline.h); what names it in messages. */
+/* The text (with its final newline, malloc'ed) handed over instead of written: a serve
+ * line's `--summary -` (exchange/cmdline.h); what names it in messages. Only the writer's
+ * state is checked here (common/json.h cm_json_state: appends, nesting); the schema is
+ * checked by the reader, the coupler's ex_summary_parse of every summary it receives, before
+ * it is used or written to a file, so each channel summary is parsed once, not twice. */
 int ex_summary_publish_text(cm_json *j, const char *what, char **text, size_t *len);
 
 #endif
