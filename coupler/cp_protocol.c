@@ -37,7 +37,42 @@ struct cp_protocol {
      * (cp_protocol_keep_summaries); NULL: none (or they came as files) */
     char *sum_text[2];
     size_t sum_len[2];
+    /* cp_protocol_overlap_set: the job the next worker call runs, and the last job's status */
+    int (*ov_fn)(void *ctx);
+    void *ov_ctx;
+    int ov_rc;
+    char ov_msg[2048];
 };
+
+void cp_protocol_overlap_set(cp_protocol *pr, int (*fn)(void *ctx), void *ctx)
+{
+    pr->ov_fn = fn;
+    pr->ov_ctx = ctx;
+}
+
+/* The pending job run now; its wall time (0: none pending). */
+static double overlap_run(cp_protocol *pr)
+{
+    if (!pr->ov_fn) return 0.0;
+    int (*fn)(void *) = pr->ov_fn;
+    pr->ov_fn = NULL;
+    double t0 = cm_wall_s();
+    int rc = fn(pr->ov_ctx);
+    if (rc && !pr->ov_rc) { /* the first failure is the one reported */
+        pr->ov_rc = rc;
+        cp_sfmt(pr->ov_msg, sizeof pr->ov_msg, "%s", cm_error_msg());
+    }
+    return cm_wall_s() - t0;
+}
+
+int cp_protocol_overlap_flush(cp_protocol *pr, cp_progress *acc)
+{
+    acc->w_io += overlap_run(pr);
+    int rc = pr->ov_rc;
+    pr->ov_rc = CM_OK;
+    if (rc) return cm_error_set_at(__FILE__, __LINE__, rc, "%s", pr->ov_msg);
+    return CM_OK;
+}
 
 /* Summaries come on the channel: every call a persistent worker takes (cp_protocol_pipe()),
  * the MPI flavours' too (flowsim/mpi_serve.c, mechsim/mpi_serve.c: rank 0 sends the text). */
@@ -192,8 +227,12 @@ static int launch(cp_protocol *pr, const ex_argv *v, const char *log, const char
         CM_TRY(ex_xblock_encode(fin, &fb, &fl));
         acc->w_io += cm_wall_s() - t0;
     }
+    double t_ov = 0; /* the loop's file work done while the worker computes (cp_protocol_overlap_set) */
+    if (!wk) acc->w_io += overlap_run(pr); /* a process per call: before it, waited on */
     int rc = wk ? cp_worker_send_frame(wk, line, fb, fl) : cp_proc_run(v->argv, log, limit, &pr->calls, &res);
     free(fb);
+    if (wk) t_ov = overlap_run(pr);
+    acc->w_io += t_ov; /* until the worker's own wall time says how much of it was hidden */
     if (!rc && wk) rc = cp_worker_finish(wk, limit, reply, sizeof reply, &res);
     if (rc) return rc;
     if (wk) log = wk->log;
@@ -257,7 +296,12 @@ static int launch(cp_protocol *pr, const ex_argv *v, const char *log, const char
     for (int q = 0; q < 5; q++) ci->bal[q] = isfinite(sv->balance_rel[q]) ? sv->balance_rel[q] : q < 3 ? 0 : -1;
     ci->flow_converged = sv->converged;
     ex_summary_free(sm);
-    acc->w_spawn += fmax(res.wall_s - w, 0.0);
+    /* the round trip: the worker's wall time, or the loop's overlapped file work when that
+     * was longer (the excess is io, above), then the channel */
+    double hidden = fmin(t_ov, w);
+    acc->w_io -= hidden;
+    acc->w_overlap += hidden;
+    acc->w_spawn += fmax(res.wall_s - fmax(w, t_ov), 0.0);
     if (fout) {
         double t0 = cm_wall_s();
         size_t n = 0;

@@ -134,4 +134,16 @@ int cp_protocol_flow_save(cp_protocol *pr, long n, int k, long session, cp_progr
 int cp_protocol_flow_save_begin(cp_protocol *pr, long n, int k, long session, cp_progress *acc);
 int cp_protocol_flow_save_end(cp_protocol *pr, cp_progress *acc);
 
+/* Overlap: the loop's file work that the next call does not read (the commit of the step
+ * just accepted: coupler/cp_run.c), done while a persistent worker computes. fn(ctx) is run
+ * once, by the next call sent to a worker, right after its line is sent and before its reply
+ * is awaited, or by cp_protocol_overlap_flush(). Accounting (cp_progress): the part of fn's
+ * wall time beyond the worker's reported wall time is io (the loop waited on its own file
+ * work), the rest w_overlap (hidden behind the worker); that call's spawn is its round trip
+ * minus the larger of the two. fn's status and message are kept for the flush. */
+void cp_protocol_overlap_set(cp_protocol *pr, int (*fn)(void *ctx), void *ctx);
+/* Runs a job still pending (its whole wall time as io in acc), then returns the status of
+ * the last job (its message set again: CM_OK when none failed) and forgets it. */
+int cp_protocol_overlap_flush(cp_protocol *pr, cp_progress *acc);
+
 #endif

@@ -77,6 +77,16 @@ typedef struct {
      * from its file first) and the block the next flow call takes (one of those) */
     ex_xblock *b_f2m, *b_m2f, *b_rel, *b_acc;
     const ex_xblock *b_in;
+    /* the accepted step's commit, left for the next worker call to run while the worker
+     * computes (accept_step, commit_rest; cp_protocol_overlap_set) */
+    struct {
+        int on, ckpt, blocks;
+        long n;
+        int k;
+        cp_step_files sf;
+        cp_progress before, rec; /* the record before the step, and the step's */
+        ex_xblock *f2m;          /* its flow_to_mech block (owned); the mech_to_flow is b_acc */
+    } pend;
 } cp_ctx;
 
 /* Candidates pass over the workers' sockets instead of files: persistent workers and
@@ -226,6 +236,9 @@ static int flow_call(cp_ctx *x, long n, int k, const char *logdir, int attempt, 
                              pipe ? x->b_in : NULL, pipe ? &got : NULL};
     int rc = cp_protocol_flow(x->pr, &fc, &x->pg);
     x->transient = cp_protocol_transient(x->pr);
+    /* the last step's commit ran while flowsim computed (accept_step): its failure first */
+    int orc = cp_protocol_overlap_flush(x->pr, &x->pg);
+    if (orc) return orc;
     if (rc) return rc;
     x->flow_converged = cp_protocol_flow_converged(x->pr);
     if (!pipe) return xf_read(x, f2m, &x->xf_f2m);
@@ -253,6 +266,8 @@ static int mech_call(cp_ctx *x, long n, int k, const char *logdir, int attempt, 
     char js[PATHN];
     int rc = cp_protocol_mech(x->pr, &mc, &x->pg, ci, js, sizeof js);
     x->transient = cp_protocol_transient(x->pr);
+    int orc = cp_protocol_overlap_flush(x->pr, &x->pg);
+    if (orc) return orc;
     if (rc) return rc;
     if (sav_in) cp_sfmt(x->msg_extra, sizeof x->msg_extra, "%s", js);
     if (!pipe) return m2f ? xf_read(x, m2f, &x->xf_m2f) : CM_OK;
@@ -562,19 +577,6 @@ static int step_attempt(cp_ctx *x, long n, double t0, double dt, int attempt, st
         if (!rc) rc = rc2;
     }
     cp_protocol_forget_kept(x->pr);
-    if (!rc && piped(x)) {
-        /* the accepted iteration's exchange files, from the blocks its calls passed in memory
-         * (the same files the children write: exchange/xblock.h); made durable when promoted */
-        char f2m[PATHN], m2f[PATHN];
-        const cm_io cand = {0, NULL};
-        double tw = cm_wall_s();
-        rc = cp_iter_path(x->run, n, so->k_acc, 0, "flow_to_mech", f2m, sizeof f2m);
-        if (!rc) rc = cp_iter_path(x->run, n, so->k_acc, 0, "mech_to_flow", m2f, sizeof m2f);
-        if (!rc && x->b_f2m) rc = ex_xblock_write_file(x->b_f2m, f2m, &cand);
-        if (!rc && x->b_m2f) rc = ex_xblock_write_file(x->b_m2f, m2f, &cand);
-        x->pg.w_io += cm_wall_s() - tw;
-    }
-    if (!rc) rc = cp_iter_accept(x->run, n, so->k_acc, x->cfg.keep_iter_all);
     /* the accepted iteration's summaries, when they came on the workers' channel */
     if (!rc) {
         double tw = cm_wall_s();
@@ -608,6 +610,61 @@ static int ts_diverging(cp_ctx *x)
 
 /* ---------------------------------------------------------------- accept */
 
+/* The rest of an accepted step's commit (docs/architecture.md 7): the accepted iteration's
+ * exchange files from the blocks its calls passed in memory (the same files the children
+ * write: exchange/xblock.h), its exchange folder, history.csv, the hashes, then the commit
+ * (progress.json), then the clean-up. Nothing the next step's calls read: they start from
+ * the promoted state and SAV and from the blocks in memory. With persistent workers it runs
+ * while the next call's worker computes (cp_protocol_overlap_set, the next call's flush
+ * reports its failure), else at once. A kill before it ends leaves the last commit's
+ * record, which a resume continues from (the step's row and files after it are dropped or
+ * written again). */
+static int commit_rest(cp_ctx *x)
+{
+    if (!x->pend.on) return CM_OK;
+    x->pend.on = 0;
+    const cp_config *c = &x->cfg;
+    long n = x->pend.n;
+    int k = x->pend.k;
+    int rc = CM_OK;
+    if (x->pend.blocks) {
+        char f2m[PATHN], m2f[PATHN];
+        const cm_io cand = {0, NULL};
+        rc = cp_iter_path(x->run, n, k, 0, "flow_to_mech", f2m, sizeof f2m);
+        if (!rc) rc = cp_iter_path(x->run, n, k, 0, "mech_to_flow", m2f, sizeof m2f);
+        if (!rc && x->pend.f2m) rc = ex_xblock_write_file(x->pend.f2m, f2m, &cand);
+        if (!rc && x->b_acc) rc = ex_xblock_write_file(x->b_acc, m2f, &cand);
+    }
+    ex_xblock_free(x->pend.f2m);
+    x->pend.f2m = NULL;
+    if (!rc) rc = cp_iter_accept(x->run, n, k, c->keep_iter_all);
+    /* history.csv's row (not synced): the checkpoint makes it durable with the step's files */
+    const cm_io atomic_only = {0, NULL};
+    if (!rc) rc = cp_rundir_hist_write_io(x->rd, &atomic_only);
+    if (!rc) rc = cp_rundir_hash_files(x->rd, n, k, &x->pend.sf);
+    if (!rc) {
+        cp_rundir_record_hashes(&x->pend.rec, &x->pend.sf);
+        cp_rundir_record_hashes(&x->pg, &x->pend.sf);
+        x->pend.rec.w_total = x->w_total_at_start + (cm_wall_s() - x->t_session0);
+        rc = cp_rundir_commit(x->rd, &x->pend.rec, x->pend.ckpt);
+    }
+    if (rc) {
+        char m[3072];
+        cp_sfmt(m, sizeof m, "%s", cm_error_msg());
+        return cm_error_set_at(__FILE__, __LINE__, rc, "accepting step %ld: %s (the run stays at step %ld, resumable)",
+                               n, m, cp_rundir_committed(x->rd)->step);
+    }
+    /* after the commit: pointers, clean-up */
+    cp_rundir_after_commit(x->rd, &x->pend.before, &x->pend.rec, k, c->keep_last, c->max_iter);
+    return CM_OK;
+}
+
+static int commit_rest_cb(void *vx) { return commit_rest(vx); }
+
+/* A commit still pending done now (before anything reads the run folder or ends the
+ * session), its failure reported. */
+static int commit_flush(cp_ctx *x) { return x->pr ? cp_protocol_overlap_flush(x->pr, &x->pg) : commit_rest(x); }
+
 /* The accepted iteration's files promoted, its results and history row added, then the
  * commit (progress.json), then the clean-up (cp_rundir.h). */
 static int accept_step(cp_ctx *x, long n, double t, double dt, double dt_next, const step_out *so)
@@ -618,25 +675,35 @@ static int accept_step(cp_ctx *x, long n, double t, double dt, double dt_next, c
     double tw = cm_wall_s();
     /* a lagged split can "finish" with a wrong answer when it takes only a few long steps at
      * tau > 1: remember the strength (from the step's start state) so the summary says so */
+    CM_TRY(commit_flush(x)); /* the step before's, when no call ran it (none pending: a no-op) */
     if (x->tau_step > p->tau_max) { p->tau_max = x->tau_step; p->tau_cell = x->tau_step_cell; }
-    /* results from the accepted iteration: history.csv's row, written (not synced) before
-     * the promotion, which makes it durable with the step's files (one batch of fsyncs) */
+    /* results from the accepted iteration: history.csv's row (written by commit_rest, not
+     * synced: a checkpoint makes it durable with the step's files, one batch of fsyncs) */
     const cp_step_fields fields = {x->n, x->f_p, x->f_pa, x->f_pg, x->f_t, x->f_sa, x->f_sg, x->f_sh, x->f_si, x->m_phi};
     CM_TRY(cp_production_accept(x->rd, p, c, &fields, so->ms_json, so->fs_json, n, t, dt, k, so->r_phi, so->r_p));
     cp_rundir_hist_add(x->rd, "\n");
-    const cm_io atomic_only = {0, NULL};
-    CM_TRY(cp_rundir_hist_write_io(x->rd, &atomic_only));
+    /* the accepted candidates renamed into state/ and mech/ now (the next step's calls read
+     * them), the record of the step taken; the rest of the commit (commit_rest) runs while
+     * the next call's worker computes, or at once without persistent workers */
     cp_step_files sf;
-    CM_TRY(cp_rundir_promote(x->rd, n, k, p->sessions, &sf));
-    /* commit */
-    const cp_progress before = *p;
+    CM_TRY(cp_rundir_promote_files(x->rd, n, k, p->sessions, &sf));
+    cp_rundir_empty_work(x->rd);
+    x->pend.before = *p;
     cp_rundir_record_step(x->rd, p, &sf, n, t, dt_next);
     p->res_final = c->scheme == CP_TIME_STEP ? NAN : fmax(so->r_phi / c->tol_phi, so->r_p / c->tol_p_pa);
+    x->pend.rec = *p;
+    x->pend.sf = sf;
+    x->pend.n = n;
+    x->pend.k = k;
     /* every step commits atomically; at the cadence of [coupling] checkpoint_steps |
      * checkpoint_interval_s it is also a durable checkpoint (coupler/cp_rundir.h) */
-    CM_TRY(progress_write_ckpt(x, cp_rundir_checkpoint_due(x->rd, c, n, t)));
-    /* after the commit: pointers, clean-up */
-    cp_rundir_after_commit(x->rd, &before, p, k, c->keep_last, c->max_iter);
+    x->pend.ckpt = cp_rundir_checkpoint_due(x->rd, c, n, t);
+    x->pend.blocks = piped(x);
+    x->pend.f2m = x->pend.blocks ? x->b_f2m : NULL; /* the next flow call replaces b_f2m */
+    if (x->pend.blocks) x->b_f2m = NULL;
+    x->pend.on = 1;
+    if (x->pend.blocks) cp_protocol_overlap_set(x->pr, commit_rest_cb, x);
+    else CM_TRY(commit_rest(x));
     p->w_io += cm_wall_s() - tw;
     if (c->predictor_linear) { /* this step's first input becomes the step before's */
         double *t1 = x->pr_phi, *t2 = x->pr_p;
@@ -854,6 +921,12 @@ static int finish(cp_ctx *x, int rc)
 {
     char msg[8192];
     cp_sfmt(msg, sizeof msg, "%s", rc ? cm_error_msg() : "");
+    /* a commit still pending (the last step's: no call ran it) before anything else */
+    int frc = commit_flush(x);
+    if (!rc && frc) {
+        rc = frc;
+        cp_sfmt(msg, sizeof msg, "%s", cm_error_msg());
+    }
     if (rc) cp_rundir_back_to_commit(x->rd, &x->pg, x->quiet);
     cp_sfmt(x->pg.status, sizeof x->pg.status, "%s", rc ? "failed" : "ok");
     if (!rc) {

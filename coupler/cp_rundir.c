@@ -375,6 +375,7 @@ static int record_write(cp_rundir *d, const cp_progress *p, int checkpoint)
     cm_json_num(j, "mech", p->w_mech);
     cm_json_num(j, "io", p->w_io);
     cm_json_num(j, "spawn", p->w_spawn);
+    cm_json_num(j, "io_overlapped", p->w_overlap);
     cm_json_end_object(j);
     cp_progress_put_balance(j, p);
     cm_json_num(j, "coupling_residual_final", p->res_final);
@@ -553,6 +554,7 @@ static int read_record(cp_rundir *d, const char *name, cp_progress *p)
     p->w_mech = dnum(j, "wall_s.mech", 0);
     p->w_io = dnum(j, "wall_s.io", 0);
     p->w_spawn = dnum(j, "wall_s.spawn", 0);
+    p->w_overlap = dnum(j, "wall_s.io_overlapped", 0); /* absent before it was recorded */
     p->bal[0] = dnum(j, "balance_rel.water", 0);
     p->bal[1] = dnum(j, "balance_rel.methane", 0);
     p->bal[2] = dnum(j, "balance_rel.energy", 0);
@@ -831,9 +833,13 @@ int cp_rundir_checkpoint_due(const cp_rundir *d, const cp_config *c, long step, 
     return cm_wall_s() - d->ckpt_wall >= c->ckpt_wall_s;
 }
 
-int cp_rundir_promote(const cp_rundir *d, long n, int k, long session, cp_step_files *f)
+int cp_rundir_promote_files(const cp_rundir *d, long n, int k, long session, cp_step_files *f)
 {
-    char fst[CP_PATHN], msav[CP_PATHN], dflow[CP_PATHN], dsav[CP_PATHN], f2m[CP_PATHN], m2f[CP_PATHN];
+    char fst[CP_PATHN], msav[CP_PATHN], dflow[CP_PATHN], dsav[CP_PATHN];
+    memset(f->h_flow, 0, sizeof f->h_flow);
+    memset(f->h_sav, 0, sizeof f->h_sav);
+    memset(f->h_m2f, 0, sizeof f->h_m2f);
+    memset(f->h_f2m, 0, sizeof f->h_f2m);
     cp_sfmt(fst, sizeof fst, "%s/work/flow_%06ld_%02d_s%ld.h5", d->run, n, k, session);
     cp_sfmt(msav, sizeof msav, "%s/work/mech_%06ld_%02d_s%ld.sav", d->run, n, k, session);
     cp_sfmt(f->r_flow, sizeof f->r_flow, "state/flow_%06ld.h5", n);
@@ -842,17 +848,38 @@ int cp_rundir_promote(const cp_rundir *d, long n, int k, long session, cp_step_f
     CM_TRY(rename_checked(fst, dflow));
     cp_rundir_rel(d, f->r_sav, dsav, sizeof dsav);
     CM_TRY(rename_checked(msav, dsav));
-    CM_TRY(ex_run_exchange_path(".", n, k, "mech_to_flow", f->r_m2f, sizeof f->r_m2f));
+    return ex_run_exchange_path(".", n, k, "mech_to_flow", f->r_m2f, sizeof f->r_m2f);
+}
+
+int cp_rundir_hash_files(const cp_rundir *d, long n, int k, cp_step_files *f)
+{
+    char dflow[CP_PATHN], dsav[CP_PATHN], f2m[CP_PATHN], m2f[CP_PATHN];
+    cp_rundir_rel(d, f->r_flow, dflow, sizeof dflow);
+    cp_rundir_rel(d, f->r_sav, dsav, sizeof dsav);
     CM_TRY(ex_run_exchange_path(d->run, n, k, "flow_to_mech", f2m, sizeof f2m));
     CM_TRY(ex_run_exchange_path(d->run, n, k, "mech_to_flow", m2f, sizeof m2f));
-    /* made durable by the commit when it is a checkpoint (cp_rundir_commit); until then
-     * published by rename only: atomic for every reader and a killed process */
     /* what a resume checks: the hashes of the files the next step starts from */
     CM_TRY(cp_file_fnv(dflow, f->h_flow));
     CM_TRY(cp_file_fnv(dsav, f->h_sav));
     CM_TRY(cp_file_fnv(f2m, f->h_f2m));
     CM_TRY(cp_file_fnv(m2f, f->h_m2f));
     return CM_OK;
+}
+
+int cp_rundir_promote(const cp_rundir *d, long n, int k, long session, cp_step_files *f)
+{
+    /* made durable by the commit when it is a checkpoint (cp_rundir_commit); until then
+     * published by rename only: atomic for every reader and a killed process */
+    CM_TRY(cp_rundir_promote_files(d, n, k, session, f));
+    return cp_rundir_hash_files(d, n, k, f);
+}
+
+void cp_rundir_record_hashes(cp_progress *p, const cp_step_files *f)
+{
+    cp_sfmt(p->fnv_flow, sizeof p->fnv_flow, "%s", f->h_flow);
+    cp_sfmt(p->fnv_sav, sizeof p->fnv_sav, "%s", f->h_sav);
+    cp_sfmt(p->fnv_m2f, sizeof p->fnv_m2f, "%s", f->h_m2f);
+    cp_sfmt(p->fnv_f2m, sizeof p->fnv_f2m, "%s", f->h_f2m);
 }
 
 void cp_rundir_record_step(const cp_rundir *d, cp_progress *p, const cp_step_files *f, long n, double t,
@@ -865,10 +892,7 @@ void cp_rundir_record_step(const cp_rundir *d, cp_progress *p, const cp_step_fil
     p->time_s = t;
     p->dt_next_s = dt_next;
     p->n_steps++;
-    cp_sfmt(p->fnv_flow, sizeof p->fnv_flow, "%s", f->h_flow);
-    cp_sfmt(p->fnv_sav, sizeof p->fnv_sav, "%s", f->h_sav);
-    cp_sfmt(p->fnv_m2f, sizeof p->fnv_m2f, "%s", f->h_m2f);
-    cp_sfmt(p->fnv_f2m, sizeof p->fnv_f2m, "%s", f->h_f2m);
+    cp_rundir_record_hashes(p, f);
     p->hist_bytes = (long)d->hist_len;
     cp_fnv_hex(d->hist, d->hist_len, p->fnv_hist);
 }
@@ -886,14 +910,19 @@ void cp_rundir_after_commit(const cp_rundir *d, const cp_progress *old, const cp
     const char *keep[4] = {p->flow_state, p->mech_sav, d->ckpt_flow, d->ckpt_sav};
     unlink_unless(d, old->flow_state, keep, 4);
     if (old->step > 0) unlink_unless(d, old->mech_sav, keep, 4);
-    cp_rundir_rel(d, "work", dd, sizeof dd);
-    empty_dir(dd);
     if (keep_last) {
         for (int q = 0; q < max_iter + 1; q++) {
             if (q == k) continue;
             if (ex_run_iter_dir(d->run, p->step, q, dd, sizeof dd) == CM_OK) cp_rm_tree(dd);
         }
     }
+}
+
+void cp_rundir_empty_work(const cp_rundir *d)
+{
+    char dd[CP_PATHN];
+    cp_rundir_rel(d, "work", dd, sizeof dd);
+    empty_dir(dd);
 }
 
 /* A failed session: the run stays as the last commit left it. progress.json's trajectory
@@ -917,6 +946,7 @@ void cp_rundir_back_to_commit(cp_rundir *d, cp_progress *p, int quiet)
     p->w_mech = cur.w_mech;
     p->w_io = cur.w_io;
     p->w_spawn = cur.w_spawn;
+    p->w_overlap = cur.w_overlap;
     p->sessions = cur.sessions;
     cp_sfmt(p->status, sizeof p->status, "%s", cur.status);
     char path[CP_PATHN], r[256];

@@ -68,6 +68,7 @@ typedef struct {
     char flow_state[256], mech_sav[256], m2f[256];
     long n_steps, newton, coupling_iter, dt_cuts, flow_calls, mech_calls, retries, flow_substeps;
     double w_flow, w_mech, w_io, w_spawn, w_total;
+    double w_overlap;     /* the loop's file work done while a worker computed (not in w_io) */
     double bal[5];        /* water, methane, energy, hydrate (kinetic), salt; -1: not solved */
     double res_final;
     double p_well_min, t_well_min, ice_first, sh_well_final, k_well_min, c_well_min, settle_max;
@@ -174,14 +175,23 @@ typedef struct {
  * mech/mech_N.sav (made durable, with iteration K's exchange files and history.csv, by a
  * checkpoint: cp_rundir_commit); their hashes. */
 int cp_rundir_promote(const cp_rundir *d, long n, int k, long session, cp_step_files *f);
+/* The same in two halves: the renames (f's names, its hashes empty), then the hashes of
+ * the state, the SAV and step n iteration k's exchange files (once those are written). */
+int cp_rundir_promote_files(const cp_rundir *d, long n, int k, long session, cp_step_files *f);
+int cp_rundir_hash_files(const cp_rundir *d, long n, int k, cp_step_files *f);
+/* f's hashes into the record (cp_rundir_record_step does it too). */
+void cp_rundir_record_hashes(cp_progress *p, const cp_step_files *f);
 /* The record of step n accepted at time t (the files, hashes and history marked). */
 void cp_rundir_record_step(const cp_rundir *d, cp_progress *p, const cp_step_files *f, long n, double t,
                            double dt_next);
 /* After the commit: the links state/flow.h5 and mech/mech.sav, the previous accepted
- * state removed (old: the committed record before this step), work/ emptied and, with
- * keep_last, step n's iterations other than k removed. */
+ * state removed (old: the committed record before this step) and, with keep_last, step
+ * n's iterations other than k removed. */
 void cp_rundir_after_commit(const cp_rundir *d, const cp_progress *old, const cp_progress *p, int k, int keep_last,
                             int max_iter);
+/* work/ emptied (the folder kept): once the accepted iteration's candidates are promoted,
+ * what is left there are the other iterations', which nothing reads. */
+void cp_rundir_empty_work(const cp_rundir *d);
 
 /* A resume refused with rc (CM_ERR_INPUT) while checkpoint.json is another record than
  * progress.json: the message gets the way back to the checkpoint; rc returned. */

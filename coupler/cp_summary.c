@@ -16,12 +16,17 @@ static void put_wall(cm_json *j, const cp_summary_in *in)
     cm_json_num(j, "mech", p->w_mech);
     cm_json_num(j, "io", p->w_io);
     cm_json_num(j, "spawn", p->w_spawn);
+    cm_json_num(j, "io_overlapped", p->w_overlap);
     cm_json_str(j, "split", "flow: flowsim's Newton iterations; mech: mechsim's solves; io: the coupler's file work "
-                "(validation, reads, history, progress) plus the children's own wall time outside Newton and solves "
-                "(state and SAV read and write, exchange files, summaries, set-up); spawn: see spawn_method");
+                "that the loop waited on (validation, reads, history, progress) plus the children's own wall time "
+                "outside Newton and solves (state and SAV read and write, exchange files, summaries, set-up); spawn: "
+                "see spawn_method; io_overlapped (not part of total): the coupler's file work done while a persistent "
+                "worker computed (an accepted step's exchange files, history row, hashes and commit, during the next "
+                "call), which the loop did not wait on");
     cm_json_str(j, "spawn_method", in->cfg->workers == CP_WORKERS_PERSISTENT
-                ? "per call: round trip seen by the coupler minus the worker's own reported wall_s (command and "
-                  "reply over the socket; a worker's start and scene load fall into its first call)"
+                ? "per call: round trip seen by the coupler minus the worker's own reported wall_s, or minus the "
+                  "overlapped file work when that was longer (command and reply over the socket, the worker's "
+                  "summary and frame encoding; a worker's start and scene load fall into its first call)"
                 : "per call: child wall time seen by the coupler minus the child's own "
                   "reported wall_s (process start, dynamic linking, exit, reaping)");
     cm_json_end_object(j);

@@ -341,6 +341,17 @@ cost_row() { # label, bin folder, scene, out
     awk -v l="$1" -v st=$(num steps) -v it=$(num coupling_iterations) -v t=$(num total) -v i=$(num io) -v sp=$(num spawn) \
         -v f=$(num flow) -v m=$(num mech) -v c="$us $ss" -v r="$res" \
         'BEGIN {split(c, cc, " "); printf "   %-8s %6d %9.2f %8.2f %8.2f %7.2f %6.2f %6.2f %6.2f %10.1f%% %14s\n", l, st, it/st, t, cc[1]+cc[2], i, sp, f, m, 100*(i+sp)/t, r}'
+    # for ratio_row: wall, cpu, io + spawn
+    awk -v t=$(num total) -v i=$(num io) -v sp=$(num spawn) -v c="$us $ss" \
+        'BEGIN {split(c, cc, " "); print t, cc[1]+cc[2], i+sp}' > "$4.vals"
+}
+ratio_row() { # before out, after out: after / before of wall, cpu and io + spawn, measured side by side
+    [ -f "$1.vals" ] && [ -f "$2.vals" ] || return 0
+    read bw bc bi < "$1.vals"
+    read aw ac ai < "$2.vals"
+    awk -v bw=$bw -v bc=$bc -v bi=$bi -v aw=$aw -v ac=$ac -v ai=$ai 'BEGIN {
+        printf "   after / before: wall %.2f (%.2f -> %.2f s), cpu %.2f (%.2f -> %.2f s), io + spawn %.2f (%.2f -> %.2f s)\n",
+               aw / bw, bw, aw, ac / bc, bc, ac, ai / bi, bi, ai}'
 }
 for sc in tz60 report; do
     if [ $sc = tz60 ]; then scene="$TMP/tz60.ini"; echo "   60-cell Terzaghi column (above; last column: the base pressure at 4500 s, Pa)"
@@ -350,6 +361,7 @@ for sc in tz60 report; do
     if [ -n "${BENCH_BEFORE:-}" ] && [ -x "$BENCH_BEFORE/coupler" ]; then cost_row before "$BENCH_BEFORE" "$scene" "$TMP/cost_${sc}_before"
     else echo "   before   (set BENCH_BEFORE=DIR to a bin folder of the code before)"; fi
     cost_row after "$BIN" "$scene" "$TMP/cost_${sc}_after"
+    ratio_row "$TMP/cost_${sc}_before" "$TMP/cost_${sc}_after"
     # the same binaries with every iteration's exchange files on disk (keep_iterations = all):
     # what passing the candidates in memory saves (exchange/xblock.h); the history is the same
     sed "s/^\[coupling\]/[coupling]\nkeep_iterations = all/" "$scene" > "$TMP/cost_${sc}_all.ini"
