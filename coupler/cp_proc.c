@@ -323,7 +323,9 @@ int cp_worker_finish(cp_worker *w, double limit_s, char *reply, int n, cp_proc_r
     reply[0] = 0;
     double t0 = w->t_call;
     int dead = w->dead, bad = 0;
-    size_t got = 0, cap = 4096, fstart = 0, flen = 0, rstart = 0, sstart = 0, slen = 0;
+    /* room for a reply's summary, frame and line in one recv (a report-scene mechanics reply
+     * is ~14 kB: 4 kB at a time was four wake-ups of the loop) */
+    size_t got = 0, cap = 65536, fstart = 0, flen = 0, rstart = 0, sstart = 0, slen = 0;
     char *buf = malloc(cap + 1);
     if (!buf) dead = 1;
     while (!dead) {

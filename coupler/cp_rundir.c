@@ -71,22 +71,28 @@ void cp_rundir_rel(const cp_rundir *d, const char *r, char *out, size_t n)
 
 /* ---------------------------------------------------------------- files */
 
+/* The entries of folder path removed (cp_rm_tree each); 0 when it cannot be read. */
+static int rm_entries(const char *path)
+{
+    DIR *dd = opendir(path);
+    if (!dd) return 0;
+    struct dirent *e;
+    while ((e = readdir(dd))) {
+        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+        char sub[CP_PATHN];
+        cp_sfmt(sub, sizeof sub, "%s/%s", path, e->d_name);
+        cp_rm_tree(sub);
+    }
+    closedir(dd);
+    return 1;
+}
+
 void cp_rm_tree(const char *path)
 {
     struct stat st;
     if (lstat(path, &st) != 0) return;
     if (S_ISDIR(st.st_mode)) {
-        DIR *dd = opendir(path);
-        if (dd) {
-            struct dirent *e;
-            while ((e = readdir(dd))) {
-                if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
-                char sub[CP_PATHN];
-                cp_sfmt(sub, sizeof sub, "%s/%s", path, e->d_name);
-                cp_rm_tree(sub);
-            }
-            closedir(dd);
-        }
+        rm_entries(path);
         rmdir(path);
     } else {
         unlink(path);
@@ -98,16 +104,7 @@ void cp_rm_tree(const char *path)
  * step, perf trace at load 7, against ~0.01 ms for the readdir of an empty folder). */
 static void empty_dir(const char *path)
 {
-    DIR *dd = opendir(path);
-    if (!dd) { cm_mkdir_p(path); cm_error_clear(); return; }
-    struct dirent *e;
-    while ((e = readdir(dd))) {
-        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
-        char sub[CP_PATHN];
-        cp_sfmt(sub, sizeof sub, "%s/%s", path, e->d_name);
-        cp_rm_tree(sub);
-    }
-    closedir(dd);
+    if (!rm_entries(path)) { cm_mkdir_p(path); cm_error_clear(); }
 }
 
 int cp_copy_file(const char *from, const char *to)

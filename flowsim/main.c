@@ -711,6 +711,9 @@ static int cmd_serve(fs_model *m, cm_fault *fault)
     int fd = dup(1);
     FILE *out = fd >= 0 ? fdopen(fd, "w") : NULL;
     if (!out || dup2(2, 1) < 0) { fprintf(stderr, "flowsim serve: cannot set up the reply channel\n"); return 1; }
+    /* a reply (summary, frame, line) leaves in one write at the flush, not in 4 kB pieces
+     * (a socket's default stdio buffer), each a wake-up of the coupler */
+    setvbuf(out, NULL, _IOFBF, 1 << 16);
     serve_cache sc;
     memset(&sc, 0, sizeof sc);
     const char *ew = getenv("HBSIM_FLOW_WARM");

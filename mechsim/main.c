@@ -224,6 +224,9 @@ static int cmd_serve(int argc, char **argv)
     int fd = dup(1);
     FILE *out = fd >= 0 ? fdopen(fd, "w") : NULL;
     if (!out || dup2(2, 1) < 0) { fprintf(stderr, "mechsim serve: cannot set up the reply channel\n"); return 1; }
+    /* a reply (summary, frame, line) leaves in one write at the flush, not in 4 kB pieces
+     * (a socket's default stdio buffer), each a wake-up of the coupler */
+    setvbuf(out, NULL, _IOFBF, 1 << 16);
     ms_session *ss = NULL;   /* the restore cache and the solver workspace of every batch */
     cm_fault *fault = cm_fault_from_env(); /* HBSIM_FAULT, read once (common/fault.h) */
     if (ms_session_create(1, &ss) != CM_OK) { fclose(out); return fail(CM_ERR_NOMEM, "serve"); }
