@@ -387,6 +387,8 @@ echo "   of wall and at the last step; durable: the same binaries with a checkpo
 echo "   after: the candidates pass over the workers' sockets as exchange blocks (keep_iterations = accepted);"
 echo "   on a loaded machine wall time follows cpu_s times load / cores, so compare cpu_s; spawn in persistent"
 echo "   mode is the two wake-ups of a round trip plus the worker's summary writing (after its wall_s is taken)."
+echo "   after (session 9 on): an accepted step's commit runs while the next call's worker computes; the part"
+echo "   not waited on is summary.json's wall_s.io_overlapped, outside io and total."
 
 echo
 echo "== coupler: report scene (cases/report-10x20.ini), Jacobian, persistent workers, by acceleration"
