@@ -21,12 +21,18 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#define HIST_UNKNOWN ((size_t)-1)
+
 struct cp_rundir {
     char run[CP_PATHN];
     int lock_fd;             /* RUN/.lock, flock'ed for the session's life (-1: none) */
     cp_progress commit;      /* the record as the last progress.json written holds it */
     char *hist;              /* history.csv as it is to be written */
     size_t hist_len, hist_cap;
+    /* how many of hist's bytes history.csv holds as this session last wrote them (its
+     * size then); HIST_UNKNOWN: not known (a new session, a resume, a cut back), so the next
+     * write is whole */
+    size_t hist_disk;
     /* the last durable checkpoint (checkpoint.json): its state and SAV are kept until the
      * next checkpoint is durable ("": none known); its wall clock and step */
     char ckpt_flow[256], ckpt_sav[256];
@@ -42,6 +48,7 @@ int cp_rundir_create(const char *run, cp_rundir **out)
     if (!d) CM_FAIL(CM_ERR_NOMEM, "out of memory");
     cp_sfmt(d->run, sizeof d->run, "%s", run);
     d->lock_fd = -1;
+    d->hist_disk = HIST_UNKNOWN;
     *out = d;
     return CM_OK;
 }
@@ -64,26 +71,40 @@ void cp_rundir_rel(const cp_rundir *d, const char *r, char *out, size_t n)
 
 /* ---------------------------------------------------------------- files */
 
+/* The entries of folder path removed (cp_rm_tree each); 0 when it cannot be read. */
+static int rm_entries(const char *path)
+{
+    DIR *dd = opendir(path);
+    if (!dd) return 0;
+    struct dirent *e;
+    while ((e = readdir(dd))) {
+        if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
+        char sub[CP_PATHN];
+        cp_sfmt(sub, sizeof sub, "%s/%s", path, e->d_name);
+        cp_rm_tree(sub);
+    }
+    closedir(dd);
+    return 1;
+}
+
 void cp_rm_tree(const char *path)
 {
     struct stat st;
     if (lstat(path, &st) != 0) return;
     if (S_ISDIR(st.st_mode)) {
-        DIR *dd = opendir(path);
-        if (dd) {
-            struct dirent *e;
-            while ((e = readdir(dd))) {
-                if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, "..")) continue;
-                char sub[CP_PATHN];
-                cp_sfmt(sub, sizeof sub, "%s/%s", path, e->d_name);
-                cp_rm_tree(sub);
-            }
-            closedir(dd);
-        }
+        rm_entries(path);
         rmdir(path);
     } else {
         unlink(path);
     }
+}
+
+/* The entries of folder path removed, the folder kept (created when missing): no rmdir and
+ * mkdir of it, each a journal transaction on ext4 (rmdir of work/ measured 0.16-8 ms a
+ * step, perf trace at load 7, against ~0.01 ms for the readdir of an empty folder). */
+static void empty_dir(const char *path)
+{
+    if (!rm_entries(path)) { cm_mkdir_p(path); cm_error_clear(); }
 }
 
 int cp_copy_file(const char *from, const char *to)
@@ -351,6 +372,7 @@ static int record_write(cp_rundir *d, const cp_progress *p, int checkpoint)
     cm_json_num(j, "mech", p->w_mech);
     cm_json_num(j, "io", p->w_io);
     cm_json_num(j, "spawn", p->w_spawn);
+    cm_json_num(j, "io_overlapped", p->w_overlap);
     cm_json_end_object(j);
     cp_progress_put_balance(j, p);
     cm_json_num(j, "coupling_residual_final", p->res_final);
@@ -529,6 +551,7 @@ static int read_record(cp_rundir *d, const char *name, cp_progress *p)
     p->w_mech = dnum(j, "wall_s.mech", 0);
     p->w_io = dnum(j, "wall_s.io", 0);
     p->w_spawn = dnum(j, "wall_s.spawn", 0);
+    p->w_overlap = dnum(j, "wall_s.io_overlapped", 0); /* absent before it was recorded */
     p->bal[0] = dnum(j, "balance_rel.water", 0);
     p->bal[1] = dnum(j, "balance_rel.methane", 0);
     p->bal[2] = dnum(j, "balance_rel.energy", 0);
@@ -603,13 +626,44 @@ void cp_rundir_hist_header(cp_rundir *d, const cp_config *c)
     cp_rundir_hist_add(d, "\n");
 }
 
-int cp_rundir_hist_write(const cp_rundir *d) { return cp_rundir_hist_write_io(d, NULL); }
+int cp_rundir_hist_write(cp_rundir *d) { return cp_rundir_hist_write_io(d, NULL); }
 
-int cp_rundir_hist_write_io(const cp_rundir *d, const cm_io *io)
+/* The rows after the hist_disk bytes this session last wrote appended in place, when the file
+ * still has exactly those bytes' length (1) ; 0: not possible, write it whole. A step's row
+ * so costs a write instead of a temporary file and a rename over history.csv, which on ext4
+ * (auto_da_alloc) starts the new file's write-back and waits on the journal: 0.35-6.7 ms a
+ * step measured (perf trace and strace at load 7). A row cut short by a kill or a full disk
+ * lies past the committed bytes progress.json records (history_bytes), which a resume or
+ * cp_rundir_back_to_commit cuts away, as it drops a whole uncommitted row. */
+static int hist_append(cp_rundir *d, const char *path)
+{
+    if (d->hist_disk == HIST_UNKNOWN || d->hist_disk > d->hist_len) return 0;
+    int fd = open(path, O_WRONLY | O_CLOEXEC);
+    if (fd < 0) return 0;
+    struct stat st;
+    int ok = fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && (size_t)st.st_size == d->hist_disk;
+    size_t at = d->hist_disk;
+    while (ok && at < d->hist_len) {
+        ssize_t k = pwrite(fd, d->hist + at, d->hist_len - at, (off_t)at);
+        if (k < 0 && errno == EINTR) continue;
+        if (k <= 0) ok = 0;
+        else at += (size_t)k;
+    }
+    if (close(fd) != 0) ok = 0;
+    if (!ok) d->hist_disk = HIST_UNKNOWN; /* what the file holds now is not known */
+    else d->hist_disk = d->hist_len;
+    return ok;
+}
+
+int cp_rundir_hist_write_io(cp_rundir *d, const cm_io *io)
 {
     char path[CP_PATHN];
     cp_rundir_rel(d, "history.csv", path, sizeof path);
-    return cm_write_file_atomic(path, d->hist ? d->hist : "", d->hist_len, io);
+    /* durable (the session's first and last writes): whole, atomically, synced */
+    if (io && !io->durable && hist_append(d, path)) return CM_OK;
+    int rc = cm_write_file_atomic(path, d->hist ? d->hist : "", d->hist_len, io);
+    d->hist_disk = rc == CM_OK ? d->hist_len : HIST_UNKNOWN;
+    return rc;
 }
 
 void cp_rundir_hist_mark(const cp_rundir *d, cp_progress *p)
@@ -631,6 +685,7 @@ int cp_rundir_hist_load(cp_rundir *d, const cp_progress *p)
     char *t = NULL;
     size_t len = 0;
     d->hist_len = 0;
+    d->hist_disk = HIST_UNKNOWN;
     if (cm_read_file(path, &t, &len) != CM_OK)
         CM_FAIL(CM_ERR_INPUT, "cannot resume %s: %s is missing or unreadable (progress.json records step %ld)", d->run,
                 path, last);
@@ -775,9 +830,13 @@ int cp_rundir_checkpoint_due(const cp_rundir *d, const cp_config *c, long step, 
     return cm_wall_s() - d->ckpt_wall >= c->ckpt_wall_s;
 }
 
-int cp_rundir_promote(const cp_rundir *d, long n, int k, long session, cp_step_files *f)
+int cp_rundir_promote_files(const cp_rundir *d, long n, int k, long session, cp_step_files *f)
 {
-    char fst[CP_PATHN], msav[CP_PATHN], dflow[CP_PATHN], dsav[CP_PATHN], f2m[CP_PATHN], m2f[CP_PATHN];
+    char fst[CP_PATHN], msav[CP_PATHN], dflow[CP_PATHN], dsav[CP_PATHN];
+    memset(f->h_flow, 0, sizeof f->h_flow);
+    memset(f->h_sav, 0, sizeof f->h_sav);
+    memset(f->h_m2f, 0, sizeof f->h_m2f);
+    memset(f->h_f2m, 0, sizeof f->h_f2m);
     cp_sfmt(fst, sizeof fst, "%s/work/flow_%06ld_%02d_s%ld.h5", d->run, n, k, session);
     cp_sfmt(msav, sizeof msav, "%s/work/mech_%06ld_%02d_s%ld.sav", d->run, n, k, session);
     cp_sfmt(f->r_flow, sizeof f->r_flow, "state/flow_%06ld.h5", n);
@@ -786,17 +845,38 @@ int cp_rundir_promote(const cp_rundir *d, long n, int k, long session, cp_step_f
     CM_TRY(rename_checked(fst, dflow));
     cp_rundir_rel(d, f->r_sav, dsav, sizeof dsav);
     CM_TRY(rename_checked(msav, dsav));
-    CM_TRY(ex_run_exchange_path(".", n, k, "mech_to_flow", f->r_m2f, sizeof f->r_m2f));
+    return ex_run_exchange_path(".", n, k, "mech_to_flow", f->r_m2f, sizeof f->r_m2f);
+}
+
+int cp_rundir_hash_files(const cp_rundir *d, long n, int k, cp_step_files *f)
+{
+    char dflow[CP_PATHN], dsav[CP_PATHN], f2m[CP_PATHN], m2f[CP_PATHN];
+    cp_rundir_rel(d, f->r_flow, dflow, sizeof dflow);
+    cp_rundir_rel(d, f->r_sav, dsav, sizeof dsav);
     CM_TRY(ex_run_exchange_path(d->run, n, k, "flow_to_mech", f2m, sizeof f2m));
     CM_TRY(ex_run_exchange_path(d->run, n, k, "mech_to_flow", m2f, sizeof m2f));
-    /* made durable by the commit when it is a checkpoint (cp_rundir_commit); until then
-     * published by rename only: atomic for every reader and a killed process */
     /* what a resume checks: the hashes of the files the next step starts from */
     CM_TRY(cp_file_fnv(dflow, f->h_flow));
     CM_TRY(cp_file_fnv(dsav, f->h_sav));
     CM_TRY(cp_file_fnv(f2m, f->h_f2m));
     CM_TRY(cp_file_fnv(m2f, f->h_m2f));
     return CM_OK;
+}
+
+int cp_rundir_promote(const cp_rundir *d, long n, int k, long session, cp_step_files *f)
+{
+    /* made durable by the commit when it is a checkpoint (cp_rundir_commit); until then
+     * published by rename only: atomic for every reader and a killed process */
+    CM_TRY(cp_rundir_promote_files(d, n, k, session, f));
+    return cp_rundir_hash_files(d, n, k, f);
+}
+
+void cp_rundir_record_hashes(cp_progress *p, const cp_step_files *f)
+{
+    cp_sfmt(p->fnv_flow, sizeof p->fnv_flow, "%s", f->h_flow);
+    cp_sfmt(p->fnv_sav, sizeof p->fnv_sav, "%s", f->h_sav);
+    cp_sfmt(p->fnv_m2f, sizeof p->fnv_m2f, "%s", f->h_m2f);
+    cp_sfmt(p->fnv_f2m, sizeof p->fnv_f2m, "%s", f->h_f2m);
 }
 
 void cp_rundir_record_step(const cp_rundir *d, cp_progress *p, const cp_step_files *f, long n, double t,
@@ -809,10 +889,7 @@ void cp_rundir_record_step(const cp_rundir *d, cp_progress *p, const cp_step_fil
     p->time_s = t;
     p->dt_next_s = dt_next;
     p->n_steps++;
-    cp_sfmt(p->fnv_flow, sizeof p->fnv_flow, "%s", f->h_flow);
-    cp_sfmt(p->fnv_sav, sizeof p->fnv_sav, "%s", f->h_sav);
-    cp_sfmt(p->fnv_m2f, sizeof p->fnv_m2f, "%s", f->h_m2f);
-    cp_sfmt(p->fnv_f2m, sizeof p->fnv_f2m, "%s", f->h_f2m);
+    cp_rundir_record_hashes(p, f);
     p->hist_bytes = (long)d->hist_len;
     cp_fnv_hex(d->hist, d->hist_len, p->fnv_hist);
 }
@@ -830,15 +907,19 @@ void cp_rundir_after_commit(const cp_rundir *d, const cp_progress *old, const cp
     const char *keep[4] = {p->flow_state, p->mech_sav, d->ckpt_flow, d->ckpt_sav};
     unlink_unless(d, old->flow_state, keep, 4);
     if (old->step > 0) unlink_unless(d, old->mech_sav, keep, 4);
-    cp_rundir_rel(d, "work", dd, sizeof dd);
-    cp_rm_tree(dd);
-    cm_mkdir_p(dd);
     if (keep_last) {
         for (int q = 0; q < max_iter + 1; q++) {
             if (q == k) continue;
             if (ex_run_iter_dir(d->run, p->step, q, dd, sizeof dd) == CM_OK) cp_rm_tree(dd);
         }
     }
+}
+
+void cp_rundir_empty_work(const cp_rundir *d)
+{
+    char dd[CP_PATHN];
+    cp_rundir_rel(d, "work", dd, sizeof dd);
+    empty_dir(dd);
 }
 
 /* A failed session: the run stays as the last commit left it. progress.json's trajectory
@@ -862,6 +943,7 @@ void cp_rundir_back_to_commit(cp_rundir *d, cp_progress *p, int quiet)
     p->w_mech = cur.w_mech;
     p->w_io = cur.w_io;
     p->w_spawn = cur.w_spawn;
+    p->w_overlap = cur.w_overlap;
     p->sessions = cur.sessions;
     cp_sfmt(p->status, sizeof p->status, "%s", cur.status);
     char path[CP_PATHN], r[256];
@@ -872,6 +954,7 @@ void cp_rundir_back_to_commit(cp_rundir *d, cp_progress *p, int quiet)
             fprintf(stderr, "coupler: cannot cut %s back to its committed rows\n", path);
     }
     if (p->hist_bytes >= 0 && (size_t)p->hist_bytes <= d->hist_len) d->hist_len = (size_t)p->hist_bytes;
+    d->hist_disk = HIST_UNKNOWN;
     cp_sfmt(r, sizeof r, "state/flow_%06ld.h5", p->step + 1);
     cp_rundir_rel(d, r, path, sizeof path);
     unlink(path);
