@@ -7,6 +7,7 @@
 #include "saamg.h"
 #include "status.h"
 
+#include <float.h>
 #include <klu.h>
 #include <limits.h>
 #include <math.h>
@@ -83,6 +84,7 @@ struct cm_linsolver {
     cm_cpr_weights pweights;  /* decoupling weights: quasi- or true-IMPES */
     int amg_nu;               /* Gauss-Seidel sweeps before and after in the V-cycle (0: amg.h's default) */
     double *acc;              /* true-IMPES: accumulation blocks (block column sums), nb x nb a block */
+    int acc_valid;            /* acc holds the last factorisation's blocks (formed in ilu_factor's first pass) */
     long tot_iters, tot_solves; /* GMRES iterations (every attempt) and solves since create */
     klu_common pkc;
     klu_symbolic *psym;
@@ -660,12 +662,36 @@ static double axpy_dot(double *w, const double *v, double h, const double *u, in
     return (v0 + v1) + (v2 + v3);
 }
 
-static int ilu_factor(cm_linsolver *s, const cm_sparse *a)
+/* First pass of ilu_factor over the entries, by columns: the largest magnitude of every
+ * row into m, the finite check of cm_linsolver_factor (for the kinds that come here) and,
+ * when acc is not NULL, the block column sums of cpr_acc_blocks (same order of additions,
+ * so the same numbers). One pass instead of three: on bench-3d-30 the three were 48e6
+ * instructions a factorisation (callgrind). Returns 0 when an entry is not finite. */
+KERNEL int scan_rows(const cm_sparse *a, const unsigned char *rin, double *m, double *acc, int nb)
+{
+    const int bs = nb * nb;
+    int ok = 1;
+    for (int i = 0; i < a->n; i++) m[i] = 0;
+    for (int c = 0; c < a->n; c++) {
+        double *blk = acc ? &acc[(long)(c / nb) * bs + c % nb] : NULL;
+        for (int k = a->colptr[c]; k < a->colptr[c + 1]; k++) {
+            const double x = a->val[k], v = fabs(x);
+            double *r = &m[a->rowind[k]];
+            ok &= v <= DBL_MAX; /* false for inf and NaN */
+            if (v > *r) *r = v;
+            if (acc) blk[rin[k] * nb] += x;
+        }
+    }
+    return ok;
+}
+
+/* Before ilu_factor (cm_linsolver_factor, in place of its finite check, so that a matrix
+ * with a non-finite entry fails before anything of the last factorisation is touched but
+ * a rebuilt block structure): the block structure, the work vectors, scan_rows into t. */
+static int ilu_scan(cm_linsolver *s, const cm_sparse *a)
 {
     const int n = a->n;
-    s->ilu_ok = 0;
-    s->perturbed = 0;
-    if (s->nb_built != s->nb) CM_TRY(ilu_build(s, a));
+    if (s->nb_built != s->nb) { s->ilu_ok = 0; CM_TRY(ilu_build(s, a)); }
     if (!s->rs) {
         s->rs = malloc((size_t)n * sizeof(double));
         s->cs = malloc((size_t)n * sizeof(double));
@@ -674,18 +700,39 @@ static int ilu_factor(cm_linsolver *s, const cm_sparse *a)
         s->xs = malloc((size_t)n * sizeof(double));
         if (!s->rs || !s->cs || !s->w || !s->t || !s->xs) CM_FAIL(CM_ERR_NOMEM, "ilu: out of memory");
     }
-    /* row equilibration, then column scaling of the row-scaled matrix */
-    for (int i = 0; i < n; i++) s->rs[i] = 0;
-    /* (the entries are finite here, cm_linsolver_factor checked: plain compares, not the
-     * fmax library call, 10 % of this function's instructions) */
-    for (long k = 0; k < a->nnz; k++) {
-        const double v = fabs(a->val[k]);
-        double *m = &s->rs[a->rowind[k]];
-        if (v > *m) *m = v;
+    /* the row maxima into the scratch t (rs still belongs to the last factorisation until the
+     * finite check has passed, as when cm_linsolver_factor checked first) */
+    const int nb = s->nb_built, bs = nb * nb;
+    double *acc = NULL;
+    s->acc_valid = 0;
+    if (s->kind == CM_LS_CPR_AMG && s->pweights == CM_CPR_W_TRUE) {
+        if (!s->acc && !(s->acc = malloc((size_t)s->nbr * bs * sizeof(double)))) CM_FAIL(CM_ERR_NOMEM, "cpr: out of memory");
+        memset(s->acc, 0, (size_t)s->nbr * bs * sizeof(double));
+        acc = s->acc;
     }
+    int finite;
+    switch (nb) {
+    case 3: finite = scan_rows(a, s->rin, s->t, acc, 3); break;
+    default: finite = scan_rows(a, s->rin, s->t, acc, nb); break;
+    }
+    if (!finite)
+        for (long k = 0; k < a->nnz; k++)
+            if (!isfinite(a->val[k]))
+                CM_FAIL(CM_NOT_CONVERGED, "linear solve: matrix entry %ld is not finite", k);
+    s->acc_valid = acc != NULL;
+    return CM_OK;
+}
+
+/* The scaled matrix and its block ILU(0), after ilu_scan. */
+static int ilu_factor(cm_linsolver *s, const cm_sparse *a)
+{
+    const int n = a->n, bs = s->nb_built * s->nb_built;
+    s->ilu_ok = 0;
+    s->perturbed = 0;
+    /* row equilibration, then column scaling of the row-scaled matrix */
     for (int i = 0; i < n; i++) {
-        if (s->rs[i] == 0) CM_FAIL(CM_NOT_CONVERGED, "linear solve: matrix is singular (row %d is zero)", i);
-        s->rs[i] = 1 / s->rs[i];
+        if (s->t[i] == 0) CM_FAIL(CM_NOT_CONVERGED, "linear solve: matrix is singular (row %d is zero)", i);
+        s->rs[i] = 1 / s->t[i];
     }
     for (int c = 0; c < n; c++) {
         double m = 0;
@@ -696,7 +743,6 @@ static int ilu_factor(cm_linsolver *s, const cm_sparse *a)
         if (m == 0) CM_FAIL(CM_NOT_CONVERGED, "linear solve: matrix is singular (column %d is zero)", c);
         s->cs[c] = 1 / m;
     }
-    const int bs = s->nb * s->nb;
     /* (a flow Jacobian's pattern holds whole blocks: then every entry is written below, and
      * clearing 1.7e6 values first was 1 % of bench-3d-30's instructions) */
     if (!s->as_full) memset(s->as, 0, (size_t)s->nnzb * bs * sizeof(double));
@@ -849,6 +895,7 @@ static int cpr_acc_blocks(cm_linsolver *s)
 {
     const int nb = s->nb_built, bs = nb * nb;
     const cm_sparse *a = s->a;
+    if (s->acc_valid) return CM_OK; /* formed by ilu_factor's first pass */
     if (!s->acc && !(s->acc = malloc((size_t)s->nbr * bs * sizeof(double)))) CM_FAIL(CM_ERR_NOMEM, "cpr: out of memory");
     memset(s->acc, 0, (size_t)s->nbr * bs * sizeof(double));
     /* (the rows' places in their blocks from ilu_build's rin: the modulo here by a block
@@ -1417,9 +1464,12 @@ int cm_linsolver_forget(cm_linsolver *s)
 
 int cm_linsolver_factor(cm_linsolver *s, const cm_sparse *a)
 {
-    for (long k = 0; k < a->nnz; k++)
-        if (!isfinite(a->val[k]))
-            CM_FAIL(CM_NOT_CONVERGED, "linear solve: matrix entry %ld is not finite", k);
+    /* (the iterative kinds check in ilu_scan's pass, with the same message) */
+    if (s->kind == CM_LS_ILU_GMRES || s->kind == CM_LS_CPR_AMG) CM_TRY(ilu_scan(s, a));
+    else
+        for (long k = 0; k < a->nnz; k++)
+            if (!isfinite(a->val[k]))
+                CM_FAIL(CM_NOT_CONVERGED, "linear solve: matrix entry %ld is not finite", k);
     s->a = a;
     if (s->kind == CM_LS_ILU_GMRES) return ilu_factor(s, a);
     if (s->kind == CM_LS_CPR_AMG) {

@@ -111,6 +111,7 @@ struct fs_sim {
     double eta_max;           /* inexact Newton: largest linear forcing term (0: every solve to the solver's 1e-10) */
     double *dsec;             /* jacobian: each cell's secondaries' changes per unit PV increment (n q FI_N) */
     int jac_flux_fd;          /* HBSIM_JAC_FLUX_FD=1: flux derivatives by differences (jacobian) */
+    int jac_direct;           /* the connection blocks of J are distinct: jacobian writes every entry (no clear) */
 };
 
 const fs_model *fs_sim_model(const fs_sim *s) { return s->m; }
@@ -188,6 +189,10 @@ static int build_matrix(fs_sim *s)
                 s->slot_21[(e * q + a) * q + b] = cm_sparse_slot(s->J, q * j + a, q * i + b);
             }
     }
+    /* every entry of J is in one cell block or one connection block (no two connections of
+     * the same two cells, none of a cell with itself): jacobian then writes each entry
+     * instead of clearing J first */
+    s->jac_direct = cm_sparse_nnz(s->J) == (long)q * q * (n + 2L * nc);
     /* the solver (make_solver, which fs_sim_reset calls too): GMRES restart 90 instead of 30
      * (ignored by the direct solvers): on days 30-120 of
      * cases/field-class3-rz.ini (232 solves, 10080 cells) the CPR GMRES took 87 iterations
@@ -997,11 +1002,16 @@ static int jacobian(fs_sim *s)
 {
     const int q = s->neq;
     double *val = cm_sparse_values(s->J);
-    cm_sparse_zero(s->J);
     double R1[NA], F1[NA], f0[FI_N], f1[FI_N];
     fs_sec pert;
     const unsigned char *fx = s->m->cell_fixed;
     const int fd_flux = s->jac_flux_fd;
+    /* Without the clear (jac_direct): the first contribution to an entry is written as
+     * 0.0 + d (0.0 - d), the bits the clear and the += gave, signed zeros included; entries
+     * nothing writes (a held cell's blocks) are set to 0 below or by fixed_rows. Clearing
+     * 13 MB a Newton iteration on bench-3d-30 was 1.2 % of its instructions (callgrind). */
+    const int direct = s->jac_direct && !fd_flux;
+    if (!direct) cm_sparse_zero(s->J);
     for (int c = 0; c < s->n; c++) {
         double *dsec = &s->dsec[(size_t)c * q * FI_N];
         if (fx && fx[c]) { /* held: its columns multiply dx = 0 */
@@ -1023,7 +1033,10 @@ static int jacobian(fs_sim *s)
                 if (rc) { cm_error_prefix("Jacobian, cell %d (state %s)", c, fs_state_name(s->st[c])); return rc; }
             }
             local_terms(s, c, &pert, R1);
-            for (int k = 0; k < q; k++) val[s->slot_d[(c * q + k) * q + j]] += (R1[k] - R0[k]) / h;
+            if (direct)
+                for (int k = 0; k < q; k++) val[s->slot_d[(c * q + k) * q + j]] = 0.0 + (R1[k] - R0[k]) / h;
+            else
+                for (int k = 0; k < q; k++) val[s->slot_d[(c * q + k) * q + j]] += (R1[k] - R0[k]) / h;
             if (!fd_flux) {
                 flux_fields(&pert, f1);
                 for (int f = 0; f < FI_N; f++) dsec[j * FI_N + f] = (f1[f] - f0[f]) / h;
@@ -1049,10 +1062,22 @@ static int jacobian(fs_sim *s)
     for (int e = 0; !fd_flux && e < s->n_conn; e++) {
         const int a = s->conn[e].c1, b = s->conn[e].c2;
         const int ha = !fx || !fx[a], hb = !fx || !fx[b];
-        if (!ha && !hb) continue;
+        if (!ha && !hb) continue; /* both rows are fixed_rows' */
         double Ja[NA * NA], Jb[NA * NA];
         flux_jac(s, e, &s->sec[a], &s->sec[b], &s->dsec[(size_t)a * q * FI_N], &s->dsec[(size_t)b * q * FI_N], Ja, Jb);
         /* R_a += dt F, R_b -= dt F */
+        if (direct) {
+            for (int k = 0; k < q; k++)
+                for (int j = 0; j < q; j++) {
+                    const long o = (long)(e * q + k) * q + j;
+                    const double da = s->dt * Ja[k * q + j], db = s->dt * Jb[k * q + j];
+                    if (ha) val[s->slot_d[(a * q + k) * q + j]] += da;
+                    val[s->slot_21[o]] = ha ? 0.0 - da : 0.0; /* row b, column a */
+                    val[s->slot_12[o]] = hb ? 0.0 + db : 0.0; /* row a, column b (fixed_rows' when a is held) */
+                    if (hb) val[s->slot_d[(b * q + k) * q + j]] -= db;
+                }
+            continue;
+        }
         for (int k = 0; k < q; k++)
             for (int j = 0; j < q; j++) {
                 const long o = (long)(e * q + k) * q + j;
