@@ -55,6 +55,8 @@ struct cm_linsolver {
     double *lu;               /* block ILU(0): L (unit) strictly below, U above, inv(D) on the diagonal */
     double *rs, *cs;          /* row and column scales */
     double *V, *H, *g, *gc, *gs, *y, *w, *t, *xs; /* GMRES work */
+    double **Z;               /* GMRES: the preconditioned basis vectors M^-1 v_j (restart slots, each
+                               * allocated at its first use; NULL: not yet) */
     int *mark;
     int ilu_ok;               /* the last factorisation succeeded */
     /* CPR-AMG (pressure stage; the second stage is the block ILU above) */
@@ -281,8 +283,16 @@ static void ilu_free_struct(cm_linsolver *s)
     s->amg_good = 0;
 }
 
+static void krylov_z_free(cm_linsolver *s)
+{
+    for (int j = 0; s->Z && j < s->restart; j++) free(s->Z[j]);
+    free(s->Z);
+    s->Z = NULL;
+}
+
 static void ilu_free(cm_linsolver *s)
 {
+    krylov_z_free(s);
     ilu_free_struct(s);
     free(s->pidx); free(s->pdx);
     s->pidx = NULL;
@@ -361,6 +371,8 @@ static int ilu_alloc_krylov(cm_linsolver *s)
 {
     const int n = s->n, m = s->restart;
     free(s->V); free(s->H); free(s->g); free(s->gc); free(s->gs); free(s->y);
+    krylov_z_free(s);
+    s->Z = calloc((size_t)m, sizeof(double *)); /* NULL: the cycle falls back to one more M^-1 */
     s->V = malloc((size_t)(m + 1) * n * sizeof(double));
     s->H = malloc((size_t)(m + 1) * m * sizeof(double));
     s->g = malloc((size_t)(m + 1) * sizeof(double));
@@ -907,6 +919,30 @@ static int cpr_acc_blocks(cm_linsolver *s)
     return CM_OK;
 }
 
+/* apc of cpr_resid: column p_j of every block of A_s times the stage's unit pf_j (0 when
+ * block j has no pressure); the block column's index and unit read once a block (9.4e6
+ * instructions a set-up on bench-3d-30 when read for every entry, callgrind) */
+KERNEL void cpr_apc(cm_linsolver *s, int nb)
+{
+    const int bs = nb * nb;
+    const int *restrict bcol = s->bcol, *restrict pcol = s->pcol;
+    const double *restrict as = s->as, *restrict pf = s->pf;
+    double *restrict apc = s->apc;
+    const long nnzb = s->nnzb;
+    for (long q = 0; q < nnzb; q++) {
+        const int j = bcol[q], pj = pcol[j];
+        double *c = &apc[q * nb];
+        if (pj < 0) {
+            UNROLL
+            for (int e = 0; e < nb; e++) c[e] = 0;
+            continue;
+        }
+        const double *blk = &as[q * bs + pj], f = pf[j];
+        UNROLL
+        for (int e = 0; e < nb; e++) c[e] = blk[e * nb] * f;
+    }
+}
+
 static int cpr_setup(cm_linsolver *s)
 {
     const int nb = s->nb_built, nbr = s->nbr, bs = nb * nb;
@@ -974,12 +1010,10 @@ static int cpr_setup(cm_linsolver *s)
         rows += p >= 0;
     }
     s->cpr_rows = rows;
-    for (int i = 0; i < nbr; i++)
-        for (int q = s->bptr[i]; q < s->bptr[i + 1]; q++) {
-            const int pj = s->pcol[s->bcol[q]];
-            const double *blk = &s->as[(long)q * bs];
-            for (int e = 0; e < nb; e++) s->apc[(long)q * nb + e] = pj < 0 ? 0 : blk[e * nb + pj] * s->pf[s->bcol[q]];
-        }
+    switch (nb) {
+    case 3: cpr_apc(s, 3); break;
+    default: cpr_apc(s, nb); break;
+    }
     if (s->pstage != CM_CPR_P_AMG && !s->plu_off) {
         int rc = cpr_lu(s);
         if (rc) return rc;
@@ -1068,7 +1102,7 @@ KERNEL void cpr_resid(const cm_linsolver *s, const double *r, const double *xp, 
  * the pressure columns only, so A_s z1 takes one column of every block. z must not alias r. */
 static void cpr_apply(cm_linsolver *s, const double *r, double *z)
 {
-    const int nb = s->nb_built, nbr = s->nbr, n = s->n;
+    const int nb = s->nb_built, nbr = s->nbr;
     for (int i = 0; i < nbr; i++) {
         const int p = s->pcol[i];
         double v = 0;
@@ -1089,8 +1123,7 @@ static void cpr_apply(cm_linsolver *s, const double *r, double *z)
     default: cpr_resid(s, r, xp, z2, nb); break;
     }
     for (int i = 0; i < nbr; i++) xp[i] *= s->pcol[i] >= 0 ? s->pf[i] : 0;
-    prec_apply(s, z2, z2);
-    for (int l = 0; l < n; l++) z[l] = z2[l];
+    prec_apply(s, z2, z); /* (into z: ilu0_apply takes x != b; no copy of z2) */
     for (int i = 0; i < nbr; i++) if (s->pcol[i] >= 0) z[i * nb + s->pcol[i]] += xp[i];
 }
 
@@ -1125,10 +1158,18 @@ static int ilu_solve(cm_linsolver *s, const double *b, double *x)
         for (int i = 0; i < n; i++) V[i] = r[i] / beta;
         g[0] = beta;
         int j = 0;
+        /* zok: every M^-1 v_j of this cycle is kept in Z, so the update needs no further
+         * preconditioner application (flexible-GMRES storage, Saad 1993, with a fixed M:
+         * the same iterates up to rounding); one M^-1 a cycle was 1 / 7.3 of bench-3d-30's
+         * preconditioner work (~6 iterations a solve). Without memory for Z: as before. */
+        int zok = s->Z != NULL;
         for (; j < m && it < max_iter; j++) {
             double *vj = &V[(long)j * n], *w = &V[(long)(j + 1) * n];
-            precond(s, vj, t);
-            mat_apply(s, t, w);
+            if (zok && !s->Z[j]) s->Z[j] = malloc((size_t)n * sizeof(double));
+            zok = zok && s->Z[j];
+            double *zj = zok ? s->Z[j] : t;
+            precond(s, vj, zj);
+            mat_apply(s, zj, w);
             it++;
             /* modified Gram-Schmidt, repeated once when cancellation is large (measured:
              * a chunked classical Gram-Schmidt was no faster here); each projection's sweep
@@ -1178,13 +1219,20 @@ static int ilu_solve(cm_linsolver *s, const double *b, double *x)
             for (int l = i + 1; l < j; l++) v -= H[i * m + l] * yv[l];
             yv[i] = H[i * m + i] != 0 ? v / H[i * m + i] : 0;
         }
-        memset(r, 0, (size_t)n * sizeof(double));
-        for (int i = 0; i < j; i++) {
-            const double *vi = &V[(long)i * n];
-            for (int l = 0; l < n; l++) r[l] += yv[i] * vi[l];
+        if (zok) {
+            for (int i = 0; i < j; i++) {
+                const double *zi = s->Z[i];
+                for (int l = 0; l < n; l++) y[l] += yv[i] * zi[l];
+            }
+        } else {
+            memset(r, 0, (size_t)n * sizeof(double));
+            for (int i = 0; i < j; i++) {
+                const double *vi = &V[(long)i * n];
+                for (int l = 0; l < n; l++) r[l] += yv[i] * vi[l];
+            }
+            precond(s, r, t);
+            for (int l = 0; l < n; l++) y[l] += t[l];
         }
-        precond(s, r, t);
-        for (int l = 0; l < n; l++) y[l] += t[l];
         /* true residual */
         mat_apply(s, y, t);
         for (int i = 0; i < n; i++) r[i] = s->rs[i] * b[i] - t[i];
@@ -1290,6 +1338,7 @@ int cm_linsolver_set_iter(cm_linsolver *s, double rtol, int max_iter, int restar
     if (restart > CM_GMRES_MAX_RESTART)
         CM_FAIL(CM_ERR_INTERNAL, "linsolver: restart %d above %d", restart, CM_GMRES_MAX_RESTART);
     if (restart > 0 && restart != s->restart) {
+        krylov_z_free(s); /* (sized by the old restart) */
         s->restart = restart;
         free(s->V); free(s->H); free(s->g); free(s->gc); free(s->gs); free(s->y);
         s->V = s->H = s->g = s->gc = s->gs = s->y = NULL;
