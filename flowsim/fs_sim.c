@@ -30,7 +30,7 @@
 /* ... and where only one of the two cells holds the phase (field-class3-rz, see
  * fs_upstream_weight). */
 #define UPW_PA_MIN 0.05
-#define FS_AMG_REUSE 3 /* see fs_sim_create */
+#define FS_AMG_REUSE 12 /* see fs_sim_create (3 when each step built its own hierarchy) */
 /* Inexact Newton (Eisenstat & Walker 1996, SIAM J. Sci. Comput. 17(1), choice 2 with gamma
  * 0.9, alpha 2 and their safeguard): the iterative linear solve of Newton iteration k stops
  * at the relative residual eta_k = 0.9 (|R_k| / |R_k-1|)^2, at most FS_ETA_MAX (the first
@@ -107,7 +107,8 @@ struct fs_sim {
     /* each cell's property evaluations at its iterate (apply_update), which the Jacobian's
      * perturbations reuse where their inputs did not move (fs_sec_memo) */
     fs_sec_memo *memo;
-    int amg_reuse;            /* set-ups of a step that may reuse its first AMG hierarchy */
+    int amg_reuse;            /* set-ups that may reuse the last fresh AMG hierarchy */
+    int amg_across;           /* ... across time steps (else each step's first set-up is fresh) */
     double eta_max;           /* inexact Newton: largest linear forcing term (0: every solve to the solver's 1e-10) */
     double *dsec;             /* jacobian: each cell's secondaries' changes per unit PV increment (n q FI_N) */
     int jac_flux_fd;          /* HBSIM_JAC_FLUX_FD=1: flux derivatives by differences (jacobian) */
@@ -339,6 +340,19 @@ static int sim_create(const fs_model *m, int with_linear, fs_sim **out)
         s->cr[c].comp_1_pa = s->cr[c].mat->comp_1_pa;
         s->cr[c].expan_1_k = s->cr[c].mat->expan_1_k;
     }
+    /* AMG hierarchy reuse only on 3D-like meshes, more than 2.5 connections a cell (a 2D
+     * grid has ~2, a 3D one ~3): on the r-z cases/field-class3-rz.ini building at every
+     * Newton iteration costs fewer instructions (callgrind, days 730-760: 31.2e9 -> 27.9e9;
+     * GMRES 44 -> 40 a solve) and less CPU (days 0-60: 40.6 -> 35.3 s), where bench-3d-30
+     * keeps it (2.03 s against 2.29 s without); HBSIM_AMG_REUSE overrides. Before
+     * make_solver (build_matrix), which passes it to the solver. */
+    const int reuse_default = (double)s->n_conn > 2.5 * s->n ? FS_AMG_REUSE : 0;
+    s->amg_reuse = getenv("HBSIM_AMG_REUSE") ? atoi(getenv("HBSIM_AMG_REUSE")) : reuse_default;
+    if (s->amg_reuse < 0) s->amg_reuse = 0;
+    /* ... and kept across time steps there (a step no longer starts with a fresh one):
+     * bench-3d-30, 4 -> 1 AMG set-ups in 12 Newton iterations, GMRES iterations 76 -> 78;
+     * HBSIM_AMG_ACROSS=0 builds one at each step's first iteration as before */
+    s->amg_across = getenv("HBSIM_AMG_ACROSS") ? atoi(getenv("HBSIM_AMG_ACROSS")) == 1 : reuse_default > 0;
     int rc = with_linear ? build_matrix(s) : CM_OK;
     if (rc) { fs_sim_free(s); return rc; }
     s->dt = m->dt_init_s;
@@ -351,14 +365,6 @@ static int sim_create(const fs_model *m, int with_linear, fs_sim **out)
             s->energy_cap += vol[c] * (1 - mt->phi0) * mt->rho_r * mt->c_r * 10.0;
     }
     s->debug = getenv("HBSIM_DEBUG") ? atoi(getenv("HBSIM_DEBUG")) : 0;
-    /* AMG hierarchy reuse only on 3D-like meshes, more than 2.5 connections a cell (a 2D
-     * grid has ~2, a 3D one ~3): on the r-z cases/field-class3-rz.ini building at every
-     * Newton iteration costs fewer instructions (callgrind, days 730-760: 31.2e9 -> 27.9e9;
-     * GMRES 44 -> 40 a solve) and less CPU (days 0-60: 40.6 -> 35.3 s), where bench-3d-30
-     * keeps it (2.03 s against 2.29 s without); HBSIM_AMG_REUSE overrides */
-    const int reuse_default = (double)s->n_conn > 2.5 * s->n ? FS_AMG_REUSE : 0;
-    s->amg_reuse = getenv("HBSIM_AMG_REUSE") ? atoi(getenv("HBSIM_AMG_REUSE")) : reuse_default;
-    if (s->amg_reuse < 0) s->amg_reuse = 0;
     s->eta_max = getenv("HBSIM_NEWTON_FORCING") ? atof(getenv("HBSIM_NEWTON_FORCING")) : FS_ETA_MAX;
     if (!(s->eta_max > 0 && s->eta_max < 1)) s->eta_max = 0;
     s->jac_flux_fd = getenv("HBSIM_JAC_FLUX_FD") && atoi(getenv("HBSIM_JAC_FLUX_FD")) == 1;
@@ -371,6 +377,7 @@ static int make_solver(fs_sim *s)
 {
     CM_TRY(cm_linsolver_create(s->m->linear, s->J, &s->ls));
     CM_TRY(cm_linsolver_set_pressure_solver(s->ls, s->m->cpr_pressure));
+    CM_TRY(cm_linsolver_set_pressure_reuse(s->ls, s->amg_reuse));
     CM_TRY(cm_linsolver_set_pressure_weights(s->ls, s->m->cpr_weights));
     CM_TRY(cm_linsolver_set_pressure_sweeps(s->ls, s->m->amg_sweeps));
     CM_TRY(cm_linsolver_set_iter(s->ls, 0, 0, 90)); /* build_matrix says why 90 */
@@ -1225,8 +1232,9 @@ static int newton(fs_sim *s, int limit, int *iters, int *conv, double *norm_out)
         memset(s->flips, 0, sizeof(int) * (size_t)s->n);
         /* a fresh AMG hierarchy at the step's first factorisation, reused by later ones
          * while it converges (common/sparse.h; FS_AMG_REUSE): bench-3d-30, 8 of 12
-         * set-ups reused, GMRES iterations 154 -> 163, whole run 0.96x CPU (0.90-0.97) */
-        int rc = cm_linsolver_set_pressure_reuse(s->ls, s->amg_reuse);
+         * set-ups reused, GMRES iterations 154 -> 163, whole run 0.96x CPU (0.90-0.97);
+         * on 3D-like meshes now kept across steps (amg_across, fs_sim_create) */
+        int rc = s->amg_across ? CM_OK : cm_linsolver_set_pressure_reuse(s->ls, s->amg_reuse);
         if (rc) return rc;
     }
     for (int it = 0; it <= limit; it++) {
