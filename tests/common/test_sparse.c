@@ -3,6 +3,8 @@
 #include "common/sparse.h"
 #include "common/status.h"
 
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -728,4 +730,81 @@ TEST(sparse_cpr_amg_sweeps_match_klu)
     cm_linsolver_free(kd);
     cm_sparse_free(A);
     free(xs); free(b); free(x); free(xd);
+}
+
+/* GMRES(3) on the flow-like system, ILU and CPR (true-IMPES, the flow default): several
+ * restart cycles, each updating the iterate from the cycle's kept preconditioned vectors
+ * (common/sparse.c ilu_solve, Z); then the restart changed to 5 (Z sized anew). Oracle: the
+ * system's exact solution (flow_like_rhs builds b = A xs), to 1e-6 of each unknown's scale,
+ * and the true scaled residual reported below the requested 1e-10. */
+TEST(sparse_gmres_short_restart_matches_exact)
+{
+    const cm_ls_kind kinds[2] = {CM_LS_ILU_GMRES, CM_LS_CPR_AMG};
+    for (int kk = 0; kk < 2; kk++) {
+        cm_sparse *A = flow_like(30, 30, 1e-3);
+        const int n = cm_sparse_n(A);
+        double *xs = malloc(sizeof(double) * n), *b = malloc(sizeof(double) * n), *x = malloc(sizeof(double) * n);
+        flow_like_rhs(A, xs, b);
+        cm_linsolver *ls = NULL;
+        CHECK_INT(cm_linsolver_create(kinds[kk], A, &ls), CM_OK);
+        CHECK_INT(cm_linsolver_set_block(ls, 3), CM_OK);
+        CHECK_INT(cm_linsolver_set_pressure_weights(ls, CM_CPR_W_TRUE), CM_OK);
+        for (int pass = 0; pass < 2; pass++) {
+            const int restart = pass ? 5 : 3;
+            CHECK_INT(cm_linsolver_set_iter(ls, 1e-10, 2000, restart), CM_OK);
+            CHECK_INT(cm_linsolver_factor(ls, A), CM_OK);
+            int rc = cm_linsolver_solve(ls, b, x);
+            CHECK_MSG(rc == CM_OK, "%s restart %d: %s", cm_ls_kind_name(kinds[kk]), restart, cm_error_msg());
+            int it = 0;
+            double res = 1;
+            cm_linsolver_stats(ls, &it, &res, NULL);
+            const double err = block_err(x, xs, n);
+            t_info("%s, GMRES(%d): %d iterations, relative residual %.2e, error %.2e", cm_ls_kind_name(kinds[kk]), restart, it,
+                   res, err);
+            CHECK(it > restart); /* more than one cycle */
+            CHECK(res <= 1e-10);
+            CHECK_ABS(err, 0.0, 1e-6);
+        }
+        cm_linsolver_free(ls);
+        cm_sparse_free(A);
+        free(xs); free(b); free(x);
+    }
+}
+
+/* A non-finite entry fails the factorisation with its index named (common/sparse.c ilu_scan,
+ * which took over cm_linsolver_factor's finite check for the iterative kinds) and leaves the
+ * last factorisation as it was: a solve after the failed call still gives the earlier
+ * matrix's solution (against its exact solution, 1e-6), as when the check came first. */
+TEST(sparse_iterative_nonfinite_entry_keeps_last_factorisation)
+{
+    const cm_ls_kind kinds[2] = {CM_LS_ILU_GMRES, CM_LS_CPR_AMG};
+    for (int kk = 0; kk < 2; kk++)
+        for (int bad = 0; bad < 2; bad++) {
+            cm_sparse *A = flow_like(12, 12, 1e-3);
+            const int n = cm_sparse_n(A);
+            double *xs = malloc(sizeof(double) * n), *b = malloc(sizeof(double) * n), *x = malloc(sizeof(double) * n);
+            flow_like_rhs(A, xs, b);
+            cm_linsolver *ls = NULL;
+            CHECK_INT(cm_linsolver_create(kinds[kk], A, &ls), CM_OK);
+            CHECK_INT(cm_linsolver_set_block(ls, 3), CM_OK);
+            CHECK_INT(cm_linsolver_set_pressure_weights(ls, CM_CPR_W_TRUE), CM_OK);
+            CHECK_INT(cm_linsolver_factor(ls, A), CM_OK);
+            double *v = cm_sparse_values(A);
+            const long k = cm_sparse_nnz(A) / 3;
+            const double keep = v[k];
+            v[k] = bad ? NAN : INFINITY;
+            cm_error_clear();
+            CHECK_INT(cm_linsolver_factor(ls, A), CM_NOT_CONVERGED);
+            char want[64];
+            snprintf(want, sizeof want, "matrix entry %ld is not finite", k);
+            CHECK_MSG(strstr(cm_error_msg(), want) != NULL, "message: %s", cm_error_msg());
+            v[k] = keep;
+            cm_error_clear();
+            int rc = cm_linsolver_solve(ls, b, x);
+            CHECK_MSG(rc == CM_OK, "%s", cm_error_msg());
+            CHECK_ABS(block_err(x, xs, n), 0.0, 1e-6);
+            cm_linsolver_free(ls);
+            cm_sparse_free(A);
+            free(xs); free(b); free(x);
+        }
 }

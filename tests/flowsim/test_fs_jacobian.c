@@ -191,3 +191,74 @@ TEST(fs_jacobian_matches_central_differences_near_stagnation)
         "[boundary TOP]\nface = xmax\nstate = AqG\npressure_pa = 5e6\ntemperature_degC = 12\nsat_gas = 0.4\n",
         st_aqg, pv_aqg);
 }
+
+/* jacobian() writes every entry of J instead of clearing it first (fs_sim.c jac_direct): a
+ * second linearisation at the same state, into a J whose values were all set to NaN, must
+ * give the first one's values bit for bit (the first wrote into the zeros J was created
+ * with, so it is what a cleared J gives), with and without a held (inactive) cell, whose
+ * row is the identity and whose column is 0 in its neighbours' rows (fixed_rows). Any entry
+ * left unwritten keeps its NaN; any first contribution added to a stale value differs. */
+TEST(fs_jacobian_writes_every_entry)
+{
+    for (int held = 0; held < 2; held++) {
+        char path[1100];
+        snprintf(path, sizeof path, "%s/jacw.ini", t_tmpdir());
+        t_write_text(path, JAC_RUN JAC_ROW JAC_PHYSICS JAC_SAND
+                     "[initial]\nstate = AqH\npressure_pa = 8e6\ntemperature_degC = 12\nsat_hydrate = 0.3\n"
+                     "[boundary WELL]\nface = xmin\nstate = Aqu\npressure_pa = 4e6\ntemperature_degC = 12\n");
+        cm_scene *sc = NULL;
+        CHECK_MSG(cm_scene_load(path, &sc) == CM_OK, "%s", cm_error_msg());
+        fs_model *m = NULL;
+        CHECK_MSG(fs_model_from_scene(sc, &m) == CM_OK, "%s", cm_error_msg());
+        if (held) { /* cell 3 held, as a TOUGH mesh's inactive element (fs_model.h cell_fixed) */
+            CHECK(!m->cell_fixed);
+            m->cell_fixed = calloc(NC, 1);
+            CHECK(m->cell_fixed != NULL);
+            m->cell_fixed[3] = 1;
+            m->n_fixed = 1;
+        }
+        fs_sim *s = NULL;
+        CHECK_MSG(fs_sim_create(m, &s) == CM_OK && fs_sim_init(s) == CM_OK, "%s", cm_error_msg());
+        double pv[NC][3];
+        pv5(m, pv);
+        int *sts = fs_sim_states(s);
+        double *x = fs_sim_pv(s);
+        for (int c = 0; c < NC; c++) {
+            sts[c] = st5[c];
+            for (int j = 0; j < 3; j++) x[FS_NEQ_MAX * c + j] = pv[c][j];
+        }
+        CHECK_MSG(fs_sim_refresh(s) == CM_OK, "%s", cm_error_msg());
+        CHECK(fs_sim_step_begin(s) == CM_OK);
+        for (int c = 0; c < NC; c++) x[FS_NEQ_MAX * c + 2] += 0.01; /* off the old-time state */
+        CHECK_MSG(fs_sim_refresh(s) == CM_OK, "%s", cm_error_msg());
+        const double *R;
+        cm_sparse *J = NULL;
+        CHECK_MSG(fs_sim_linearise(s, &R, &J) == CM_OK, "%s", cm_error_msg());
+        const long nnz = cm_sparse_nnz(J);
+        double *v1 = malloc(sizeof(double) * (size_t)nnz);
+        CHECK(v1 != NULL);
+        memcpy(v1, cm_sparse_values(J), sizeof(double) * (size_t)nnz);
+        double *v = cm_sparse_values(J);
+        for (long k = 0; k < nnz; k++) v[k] = NAN;
+        CHECK_MSG(fs_sim_linearise(s, &R, &J) == CM_OK, "%s", cm_error_msg());
+        v = cm_sparse_values(J);
+        long differ = 0, nonzero = 0;
+        for (long k = 0; k < nnz; k++) {
+            differ += memcmp(&v[k], &v1[k], sizeof(double)) != 0;
+            nonzero += v1[k] != 0;
+        }
+        t_info("held cell %s: %ld entries, %ld nonzero, %ld differ", held ? "3" : "none", nnz, nonzero, differ);
+        CHECK(differ == 0);
+        CHECK(nonzero > nnz / 2); /* a real Jacobian, not an empty one */
+        if (held) { /* the held row: identity */
+            const int *cp = cm_sparse_colptr(J), *ri = cm_sparse_rowind(J);
+            for (int col = 0; col < NC * 3; col++)
+                for (int k = cp[col]; k < cp[col + 1]; k++)
+                    if (ri[k] / 3 == 3) CHECK(v[k] == (ri[k] == col ? 1.0 : 0.0));
+        }
+        free(v1);
+        fs_sim_free(s);
+        fs_model_free(m);
+        cm_scene_free(sc);
+    }
+}
