@@ -16,7 +16,8 @@
  *   CM_LS_ILU_GMRES  iterative: restarted GMRES, right-preconditioned by a block
  *                  ILU(0) on the given pattern, after row equilibration and column
  *                  scaling. For the large 2D/3D finite-volume Jacobians, whose direct
- *                  factorisation cost grows too fast. Memory O(nnz + restart * n).
+ *                  factorisation cost grows too fast. Memory O(nnz + restart * n), up to
+ *                  twice restart * n (the preconditioned vectors of a cycle, below).
  *   CM_LS_CPR_AMG  iterative: the same GMRES, preconditioned by the two-stage constrained
  *                  pressure residual method (Wallis 1983): an algebraic-multigrid V-cycle
  *                  (common/amg.h) on a decoupled pressure system, then the block ILU(0)
@@ -53,7 +54,10 @@
  *     (estimate ||(LU)^-1 1||_inf > 1e12) they are rebuilt with +-1 replacements;
  *   - GMRES(restart) on A_s, initial guess 0, converged when the true residual of the
  *     scaled system is ||R (b - A x)||_2 <= rtol ||R b||_2 (rtol 1e-10 by default), i.e.
- *     the residual of every equation measured in its own row scale;
+ *     the residual of every equation measured in its own row scale; each cycle keeps the
+ *     preconditioned basis vectors M^-1 v_j (allocated as GMRES first reaches them, kept for
+ *     later solves), so its update x += M^-1 V y is sum y_j (M^-1 v_j), without a further
+ *     preconditioner application (without memory for them: one more, as before);
  *   - the factor call fails (CM_NOT_CONVERGED) only on a non-finite entry, a zero row
  *     or column, or factors that stay unstable after the rebuild; the solve returns CM_NOT_CONVERGED after max_iter iterations (default
  *     1000) with the relative residual reached in the message, leaving a finite x (the

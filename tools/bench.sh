@@ -151,6 +151,9 @@ it_row "3d-30^3, exact solves" cases/bench-3d-30.ini 0.1 it HBSIM_NEWTON_FORCING
 # the Jacobian's flux columns by differences of full flux evaluations (fs_sim.c jacobian,
 # before flux_jac's chain rule): compare its jac_ms/it with the first 3d row's
 it_row "3d-30^3, flux by diffs" cases/bench-3d-30.ini 0.1 it HBSIM_JAC_FLUX_FD=1
+# the CPR's AMG hierarchy built afresh at every time step (before session 9: fs_sim.c
+# amg_across keeps it across steps on 3D meshes): compare its lin_ms/it with the first 3d row's
+it_row "3d-30^3, AMG per step" cases/bench-3d-30.ini 0.1 it HBSIM_AMG_ACROSS=0
 if [ "${BENCH_LARGE:-0}" = 1 ]; then
     # field-class3-rz flow only, 2 years (issue 11: under 2 minutes), forcing term on / off
     it_row "field-class3-rz (run)" cases/field-class3-rz.ini 120 run
@@ -165,7 +168,8 @@ echo "   jac/lin ms/it: the run's own wall split (inflated on a loaded machine);
 echo "   of the user CPU time per iteration; ratio: cpu figure over the target (<= 1 meets it: the whole run's CPU"
 echo "   seconds for rz-2400 and field-class3-rz, cpu_ms/it for 3D); 'exact solves': HBSIM_NEWTON_FORCING=0, every"
 echo "   linear solve to 1e-10 as before the inexact Newton forcing term; 'flux by diffs': HBSIM_JAC_FLUX_FD=1, the"
-echo "   Jacobian's flux derivatives by one-sided differences of full flux evaluations (before flux_jac)."
+echo "   Jacobian's flux derivatives by one-sided differences of full flux evaluations (before flux_jac); 'AMG per"
+echo "   step': HBSIM_AMG_ACROSS=0, a fresh CPR pressure hierarchy at every time step (before session 9)."
 if [ "${BENCH_CALLGRIND:-0}" = 1 ] && command -v valgrind >/dev/null && command -v callgrind_annotate >/dev/null; then
     # instructions, which a loaded machine does not move: bench-3d-30's first 600 s step under
     # callgrind (~3 min), split into the Jacobian (fs_sim.c jacobian(), property evaluations and
