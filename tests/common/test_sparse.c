@@ -737,18 +737,31 @@ TEST(sparse_cpr_amg_sweeps_match_klu)
  * (common/sparse.c ilu_solve, Z); then the restart changed to 5 (Z sized anew). Oracle: the
  * system's exact solution (flow_like_rhs builds b = A xs), to 1e-6 of each unknown's scale,
  * and the true scaled residual reported below the requested 1e-10. */
+/* The flow-like system of nx x nx cells with its exact solution xs and b = A xs, and a solver
+ * of the kind on 3x3 blocks with true-IMPES weights (flowsim's settings). */
+static cm_linsolver *flow_like_case(cm_ls_kind kind, int nx, cm_sparse **A, double **xs, double **b, double **x)
+{
+    *A = flow_like(nx, nx, 1e-3);
+    const int n = cm_sparse_n(*A);
+    *xs = malloc(sizeof(double) * n);
+    *b = malloc(sizeof(double) * n);
+    *x = malloc(sizeof(double) * n);
+    flow_like_rhs(*A, *xs, *b);
+    cm_linsolver *ls = NULL;
+    CHECK_INT(cm_linsolver_create(kind, *A, &ls), CM_OK);
+    CHECK_INT(cm_linsolver_set_block(ls, 3), CM_OK);
+    CHECK_INT(cm_linsolver_set_pressure_weights(ls, CM_CPR_W_TRUE), CM_OK);
+    return ls;
+}
+
 TEST(sparse_gmres_short_restart_matches_exact)
 {
     const cm_ls_kind kinds[2] = {CM_LS_ILU_GMRES, CM_LS_CPR_AMG};
     for (int kk = 0; kk < 2; kk++) {
-        cm_sparse *A = flow_like(30, 30, 1e-3);
+        cm_sparse *A;
+        double *xs, *b, *x;
+        cm_linsolver *ls = flow_like_case(kinds[kk], 30, &A, &xs, &b, &x);
         const int n = cm_sparse_n(A);
-        double *xs = malloc(sizeof(double) * n), *b = malloc(sizeof(double) * n), *x = malloc(sizeof(double) * n);
-        flow_like_rhs(A, xs, b);
-        cm_linsolver *ls = NULL;
-        CHECK_INT(cm_linsolver_create(kinds[kk], A, &ls), CM_OK);
-        CHECK_INT(cm_linsolver_set_block(ls, 3), CM_OK);
-        CHECK_INT(cm_linsolver_set_pressure_weights(ls, CM_CPR_W_TRUE), CM_OK);
         for (int pass = 0; pass < 2; pass++) {
             const int restart = pass ? 5 : 3;
             CHECK_INT(cm_linsolver_set_iter(ls, 1e-10, 2000, restart), CM_OK);
@@ -780,14 +793,10 @@ TEST(sparse_iterative_nonfinite_entry_keeps_last_factorisation)
     const cm_ls_kind kinds[2] = {CM_LS_ILU_GMRES, CM_LS_CPR_AMG};
     for (int kk = 0; kk < 2; kk++)
         for (int bad = 0; bad < 2; bad++) {
-            cm_sparse *A = flow_like(12, 12, 1e-3);
+            cm_sparse *A;
+            double *xs, *b, *x;
+            cm_linsolver *ls = flow_like_case(kinds[kk], 12, &A, &xs, &b, &x);
             const int n = cm_sparse_n(A);
-            double *xs = malloc(sizeof(double) * n), *b = malloc(sizeof(double) * n), *x = malloc(sizeof(double) * n);
-            flow_like_rhs(A, xs, b);
-            cm_linsolver *ls = NULL;
-            CHECK_INT(cm_linsolver_create(kinds[kk], A, &ls), CM_OK);
-            CHECK_INT(cm_linsolver_set_block(ls, 3), CM_OK);
-            CHECK_INT(cm_linsolver_set_pressure_weights(ls, CM_CPR_W_TRUE), CM_OK);
             CHECK_INT(cm_linsolver_factor(ls, A), CM_OK);
             double *v = cm_sparse_values(A);
             const long k = cm_sparse_nnz(A) / 3;
