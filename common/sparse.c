@@ -57,6 +57,7 @@ struct cm_linsolver {
     double *V, *H, *g, *gc, *gs, *y, *w, *t, *xs; /* GMRES work */
     double **Z;               /* GMRES: the preconditioned basis vectors M^-1 v_j (restart slots, each
                                * allocated at its first use; NULL: not yet) */
+    int keep_z;               /* cm_linsolver_set_gmres_keep: GMRES keeps Z (0: one more M^-1 a cycle) */
     int *mark;
     int ilu_ok;               /* the last factorisation succeeded */
     /* CPR-AMG (pressure stage; the second stage is the block ILU above) */
@@ -1161,8 +1162,9 @@ static int ilu_solve(cm_linsolver *s, const double *b, double *x)
         /* zok: every M^-1 v_j of this cycle is kept in Z, so the update needs no further
          * preconditioner application (flexible-GMRES storage, Saad 1993, with a fixed M:
          * the same iterates up to rounding); one M^-1 a cycle was 1 / 7.3 of bench-3d-30's
-         * preconditioner work (~6 iterations a solve). Without memory for Z: as before. */
-        int zok = s->Z != NULL;
+         * preconditioner work (~6 iterations a solve). Without memory for Z, or when not
+         * asked for (cm_linsolver_set_gmres_keep): as before, bit for bit. */
+        int zok = s->keep_z && s->Z != NULL;
         for (; j < m && it < max_iter; j++) {
             double *vj = &V[(long)j * n], *w = &V[(long)(j + 1) * n];
             if (zok && !s->Z[j]) s->Z[j] = malloc((size_t)n * sizeof(double));
@@ -1295,6 +1297,14 @@ int cm_linsolver_set_pressure_reuse(cm_linsolver *s, int max_reuse)
     if (max_reuse < 0) CM_FAIL(CM_ERR_INTERNAL, "linsolver: pressure reuse %d < 0", max_reuse);
     s->amg_reuse_max = max_reuse;
     s->amg_good = 0; /* the next set-up builds afresh */
+    return CM_OK;
+}
+
+int cm_linsolver_set_gmres_keep(cm_linsolver *s, int keep)
+{
+    if (keep != 0 && keep != 1) CM_FAIL(CM_ERR_INTERNAL, "linsolver: gmres keep %d not 0 or 1", keep);
+    s->keep_z = keep;
+    if (!keep) krylov_z_free(s);
     return CM_OK;
 }
 

@@ -17,7 +17,7 @@
  *                  ILU(0) on the given pattern, after row equilibration and column
  *                  scaling. For the large 2D/3D finite-volume Jacobians, whose direct
  *                  factorisation cost grows too fast. Memory O(nnz + restart * n), up to
- *                  twice restart * n (the preconditioned vectors of a cycle, below).
+ *                  twice restart * n when the preconditioned vectors are kept (below).
  *   CM_LS_CPR_AMG  iterative: the same GMRES, preconditioned by the two-stage constrained
  *                  pressure residual method (Wallis 1983): an algebraic-multigrid V-cycle
  *                  (common/amg.h) on a decoupled pressure system, then the block ILU(0)
@@ -54,10 +54,11 @@
  *     (estimate ||(LU)^-1 1||_inf > 1e12) they are rebuilt with +-1 replacements;
  *   - GMRES(restart) on A_s, initial guess 0, converged when the true residual of the
  *     scaled system is ||R (b - A x)||_2 <= rtol ||R b||_2 (rtol 1e-10 by default), i.e.
- *     the residual of every equation measured in its own row scale; each cycle keeps the
- *     preconditioned basis vectors M^-1 v_j (allocated as GMRES first reaches them, kept for
- *     later solves), so its update x += M^-1 V y is sum y_j (M^-1 v_j), without a further
- *     preconditioner application (without memory for them: one more, as before);
+ *     the residual of every equation measured in its own row scale; with
+ *     cm_linsolver_set_gmres_keep(s, 1) each cycle keeps the preconditioned basis vectors
+ *     M^-1 v_j (allocated as GMRES first reaches them, kept for later solves), so its update
+ *     x += M^-1 V y is sum y_j (M^-1 v_j), without a further preconditioner application (the
+ *     same iterates up to rounding; without memory for them: one more, as by default);
  *   - the factor call fails (CM_NOT_CONVERGED) only on a non-finite entry, a zero row
  *     or column, or factors that stay unstable after the rebuild; the solve returns CM_NOT_CONVERGED after max_iter iterations (default
  *     1000) with the relative residual reached in the message, leaving a finite x (the
@@ -173,6 +174,11 @@ int cm_linsolver_set_pressure_index(cm_linsolver *s, const int *idx, const doubl
  * every factorisation. Each call also makes the next set-up fresh (a caller marks a new
  * time step with it). CM_ERR_INTERNAL when max_reuse < 0. Others accept and ignore it. */
 int cm_linsolver_set_pressure_reuse(cm_linsolver *s, int max_reuse);
+/* CM_LS_ILU_GMRES and CM_LS_CPR_AMG: keep = 1 keeps each GMRES cycle's preconditioned vectors
+ * (above: one preconditioner application fewer a cycle, up to restart * n more memory; the
+ * iterates change by rounding), 0 (the default) does not. CM_ERR_INTERNAL on another value.
+ * Others accept and ignore it. */
+int cm_linsolver_set_gmres_keep(cm_linsolver *s, int keep);
 typedef enum { CM_CPR_P_AMG = 0, CM_CPR_P_LU = 1, CM_CPR_P_AUTO = 2 } cm_cpr_pressure;
 int cm_linsolver_set_pressure_solver(cm_linsolver *s, cm_cpr_pressure k);
 /* CM_LS_CPR_AMG: the decoupling weights w_i of the pressure stage, from the next

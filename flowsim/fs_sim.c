@@ -378,6 +378,12 @@ static int make_solver(fs_sim *s)
     CM_TRY(cm_linsolver_create(s->m->linear, s->J, &s->ls));
     CM_TRY(cm_linsolver_set_pressure_solver(s->ls, s->m->cpr_pressure));
     CM_TRY(cm_linsolver_set_pressure_reuse(s->ls, s->amg_reuse));
+    /* GMRES keeps its preconditioned vectors on 3D-like meshes (amg_reuse's rule): one fewer
+     * CPR application a solve, bench-3d-30 88 -> 76 (the fields within 3e-9 relative, 12
+     * Newton iterations). Not on the 2D / r-z ones: on cases/field-class3-rz.ini the rounding
+     * it changes moved Newton's counts (1978 -> 2003 iterations, 346 -> 354 steps; V_P +1.8e-4)
+     * for 2.8 % less CPU, so they keep the default's numbers bit for bit */
+    CM_TRY(cm_linsolver_set_gmres_keep(s->ls, (double)s->n_conn > 2.5 * s->n));
     CM_TRY(cm_linsolver_set_pressure_weights(s->ls, s->m->cpr_weights));
     CM_TRY(cm_linsolver_set_pressure_sweeps(s->ls, s->m->amg_sweeps));
     CM_TRY(cm_linsolver_set_iter(s->ls, 0, 0, 90)); /* build_matrix says why 90 */

@@ -734,7 +734,8 @@ TEST(sparse_cpr_amg_sweeps_match_klu)
 
 /* GMRES(3) on the flow-like system, ILU and CPR (true-IMPES, the flow default): several
  * restart cycles, each updating the iterate from the cycle's kept preconditioned vectors
- * (common/sparse.c ilu_solve, Z); then the restart changed to 5 (Z sized anew). Oracle: the
+ * (common/sparse.c ilu_solve, Z; cm_linsolver_set_gmres_keep); then the restart changed to 5
+ * (Z sized anew); then GMRES(3) without keeping them (the default path). Oracle: the
  * system's exact solution (flow_like_rhs builds b = A xs), to 1e-6 of each unknown's scale,
  * and the true scaled residual reported below the requested 1e-10. */
 /* The flow-like system of nx x nx cells with its exact solution xs and b = A xs, and a solver
@@ -762,8 +763,11 @@ TEST(sparse_gmres_short_restart_matches_exact)
         double *xs, *b, *x;
         cm_linsolver *ls = flow_like_case(kinds[kk], 30, &A, &xs, &b, &x);
         const int n = cm_sparse_n(A);
-        for (int pass = 0; pass < 2; pass++) {
-            const int restart = pass ? 5 : 3;
+        cm_error_clear();
+        CHECK_INT(cm_linsolver_set_gmres_keep(ls, 2), CM_ERR_INTERNAL);
+        for (int pass = 0; pass < 3; pass++) {
+            const int restart = pass == 1 ? 5 : 3;
+            CHECK_INT(cm_linsolver_set_gmres_keep(ls, pass < 2), CM_OK); /* the last pass as by default */
             CHECK_INT(cm_linsolver_set_iter(ls, 1e-10, 2000, restart), CM_OK);
             CHECK_INT(cm_linsolver_factor(ls, A), CM_OK);
             int rc = cm_linsolver_solve(ls, b, x);
@@ -772,8 +776,8 @@ TEST(sparse_gmres_short_restart_matches_exact)
             double res = 1;
             cm_linsolver_stats(ls, &it, &res, NULL);
             const double err = block_err(x, xs, n);
-            t_info("%s, GMRES(%d): %d iterations, relative residual %.2e, error %.2e", cm_ls_kind_name(kinds[kk]), restart, it,
-                   res, err);
+            t_info("%s, GMRES(%d)%s: %d iterations, relative residual %.2e, error %.2e", cm_ls_kind_name(kinds[kk]), restart,
+                   pass < 2 ? " keeping M^-1 v" : "", it, res, err);
             CHECK(it > restart); /* more than one cycle */
             CHECK(res <= 1e-10);
             CHECK_ABS(err, 0.0, 1e-6);
