@@ -37,6 +37,23 @@ static void pv5(const fs_model *m, double pv[NC][3])
     memcpy(pv, v, sizeof v);
 }
 
+/* The cells' states and PVs set (pv_of), the secondaries refreshed and a step begun from
+ * them; returns the PV array. */
+static double *begin_at(fs_sim *s, const fs_model *m, const int st[NC], void (*pv_of)(const fs_model *m, double pv[NC][3]))
+{
+    double pv[NC][3];
+    pv_of(m, pv);
+    int *sts = fs_sim_states(s);
+    double *x = fs_sim_pv(s);
+    for (int c = 0; c < NC; c++) {
+        sts[c] = st[c];
+        for (int j = 0; j < 3; j++) x[FS_NEQ_MAX * c + j] = pv[c][j];
+    }
+    CHECK_MSG(fs_sim_refresh(s) == CM_OK, "%s", cm_error_msg());
+    CHECK(fs_sim_step_begin(s) == CM_OK);
+    return x;
+}
+
 static void jacobian_against_central_differences(const char *text, const int st[NC],
                                                  void (*pv_of)(const fs_model *m, double pv[NC][3]))
 {
@@ -51,16 +68,7 @@ static void jacobian_against_central_differences(const char *text, const int st[
     CHECK_MSG(fs_sim_create(m, &s) == CM_OK && fs_sim_init(s) == CM_OK, "%s", cm_error_msg());
     const int q = m->neq;
     CHECK(q == 3 && m->eq_e == 2);
-    double pv[NC][3];
-    pv_of(m, pv);
-    int *sts = fs_sim_states(s);
-    double *x = fs_sim_pv(s);
-    for (int c = 0; c < NC; c++) {
-        sts[c] = st[c];
-        for (int j = 0; j < 3; j++) x[FS_NEQ_MAX * c + j] = pv[c][j];
-    }
-    CHECK_MSG(fs_sim_refresh(s) == CM_OK, "%s", cm_error_msg());
-    CHECK(fs_sim_step_begin(s) == CM_OK);
+    double *x = begin_at(s, m, st, pv_of);
     /* move every PV off the old-time state, so that the accumulation terms differ */
     for (int c = 0; c < NC; c++) {
         x[FS_NEQ_MAX * c + 2] += 0.01;
@@ -219,16 +227,7 @@ TEST(fs_jacobian_writes_every_entry)
         }
         fs_sim *s = NULL;
         CHECK_MSG(fs_sim_create(m, &s) == CM_OK && fs_sim_init(s) == CM_OK, "%s", cm_error_msg());
-        double pv[NC][3];
-        pv5(m, pv);
-        int *sts = fs_sim_states(s);
-        double *x = fs_sim_pv(s);
-        for (int c = 0; c < NC; c++) {
-            sts[c] = st5[c];
-            for (int j = 0; j < 3; j++) x[FS_NEQ_MAX * c + j] = pv[c][j];
-        }
-        CHECK_MSG(fs_sim_refresh(s) == CM_OK, "%s", cm_error_msg());
-        CHECK(fs_sim_step_begin(s) == CM_OK);
+        double *x = begin_at(s, m, st5, pv5);
         for (int c = 0; c < NC; c++) x[FS_NEQ_MAX * c + 2] += 0.01; /* off the old-time state */
         CHECK_MSG(fs_sim_refresh(s) == CM_OK, "%s", cm_error_msg());
         const double *R;
