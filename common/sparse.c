@@ -7,6 +7,7 @@
 #include "saamg.h"
 #include "status.h"
 
+#include <float.h>
 #include <klu.h>
 #include <limits.h>
 #include <math.h>
@@ -54,6 +55,9 @@ struct cm_linsolver {
     double *lu;               /* block ILU(0): L (unit) strictly below, U above, inv(D) on the diagonal */
     double *rs, *cs;          /* row and column scales */
     double *V, *H, *g, *gc, *gs, *y, *w, *t, *xs; /* GMRES work */
+    double **Z;               /* GMRES: the preconditioned basis vectors M^-1 v_j (restart slots, each
+                               * allocated at its first use; NULL: not yet) */
+    int keep_z;               /* cm_linsolver_set_gmres_keep: GMRES keeps Z (0: one more M^-1 a cycle) */
     int *mark;
     int ilu_ok;               /* the last factorisation succeeded */
     /* CPR-AMG (pressure stage; the second stage is the block ILU above) */
@@ -83,6 +87,7 @@ struct cm_linsolver {
     cm_cpr_weights pweights;  /* decoupling weights: quasi- or true-IMPES */
     int amg_nu;               /* Gauss-Seidel sweeps before and after in the V-cycle (0: amg.h's default) */
     double *acc;              /* true-IMPES: accumulation blocks (block column sums), nb x nb a block */
+    int acc_valid;            /* acc holds the last factorisation's blocks (formed in ilu_factor's first pass) */
     long tot_iters, tot_solves; /* GMRES iterations (every attempt) and solves since create */
     klu_common pkc;
     klu_symbolic *psym;
@@ -279,8 +284,16 @@ static void ilu_free_struct(cm_linsolver *s)
     s->amg_good = 0;
 }
 
+static void krylov_z_free(cm_linsolver *s)
+{
+    for (int j = 0; s->Z && j < s->restart; j++) free(s->Z[j]);
+    free(s->Z);
+    s->Z = NULL;
+}
+
 static void ilu_free(cm_linsolver *s)
 {
+    krylov_z_free(s);
     ilu_free_struct(s);
     free(s->pidx); free(s->pdx);
     s->pidx = NULL;
@@ -359,6 +372,8 @@ static int ilu_alloc_krylov(cm_linsolver *s)
 {
     const int n = s->n, m = s->restart;
     free(s->V); free(s->H); free(s->g); free(s->gc); free(s->gs); free(s->y);
+    krylov_z_free(s);
+    s->Z = calloc((size_t)m, sizeof(double *)); /* NULL: the cycle falls back to one more M^-1 */
     s->V = malloc((size_t)(m + 1) * n * sizeof(double));
     s->H = malloc((size_t)(m + 1) * m * sizeof(double));
     s->g = malloc((size_t)(m + 1) * sizeof(double));
@@ -660,12 +675,36 @@ static double axpy_dot(double *w, const double *v, double h, const double *u, in
     return (v0 + v1) + (v2 + v3);
 }
 
-static int ilu_factor(cm_linsolver *s, const cm_sparse *a)
+/* First pass of ilu_factor over the entries, by columns: the largest magnitude of every
+ * row into m, the finite check of cm_linsolver_factor (for the kinds that come here) and,
+ * when acc is not NULL, the block column sums of cpr_acc_blocks (same order of additions,
+ * so the same numbers). One pass instead of three: on bench-3d-30 the three were 48e6
+ * instructions a factorisation (callgrind). Returns 0 when an entry is not finite. */
+KERNEL int scan_rows(const cm_sparse *a, const unsigned char *rin, double *m, double *acc, int nb)
+{
+    const int bs = nb * nb;
+    int ok = 1;
+    for (int i = 0; i < a->n; i++) m[i] = 0;
+    for (int c = 0; c < a->n; c++) {
+        double *blk = acc ? &acc[(long)(c / nb) * bs + c % nb] : NULL;
+        for (int k = a->colptr[c]; k < a->colptr[c + 1]; k++) {
+            const double x = a->val[k], v = fabs(x);
+            double *r = &m[a->rowind[k]];
+            ok &= v <= DBL_MAX; /* false for inf and NaN */
+            if (v > *r) *r = v;
+            if (acc) blk[rin[k] * nb] += x;
+        }
+    }
+    return ok;
+}
+
+/* Before ilu_factor (cm_linsolver_factor, in place of its finite check, so that a matrix
+ * with a non-finite entry fails before anything of the last factorisation is touched but
+ * a rebuilt block structure): the block structure, the work vectors, scan_rows into t. */
+static int ilu_scan(cm_linsolver *s, const cm_sparse *a)
 {
     const int n = a->n;
-    s->ilu_ok = 0;
-    s->perturbed = 0;
-    if (s->nb_built != s->nb) CM_TRY(ilu_build(s, a));
+    if (s->nb_built != s->nb) { s->ilu_ok = 0; CM_TRY(ilu_build(s, a)); }
     if (!s->rs) {
         s->rs = malloc((size_t)n * sizeof(double));
         s->cs = malloc((size_t)n * sizeof(double));
@@ -674,18 +713,39 @@ static int ilu_factor(cm_linsolver *s, const cm_sparse *a)
         s->xs = malloc((size_t)n * sizeof(double));
         if (!s->rs || !s->cs || !s->w || !s->t || !s->xs) CM_FAIL(CM_ERR_NOMEM, "ilu: out of memory");
     }
-    /* row equilibration, then column scaling of the row-scaled matrix */
-    for (int i = 0; i < n; i++) s->rs[i] = 0;
-    /* (the entries are finite here, cm_linsolver_factor checked: plain compares, not the
-     * fmax library call, 10 % of this function's instructions) */
-    for (long k = 0; k < a->nnz; k++) {
-        const double v = fabs(a->val[k]);
-        double *m = &s->rs[a->rowind[k]];
-        if (v > *m) *m = v;
+    /* the row maxima into the scratch t (rs still belongs to the last factorisation until the
+     * finite check has passed, as when cm_linsolver_factor checked first) */
+    const int nb = s->nb_built, bs = nb * nb;
+    double *acc = NULL;
+    s->acc_valid = 0;
+    if (s->kind == CM_LS_CPR_AMG && s->pweights == CM_CPR_W_TRUE) {
+        if (!s->acc && !(s->acc = malloc((size_t)s->nbr * bs * sizeof(double)))) CM_FAIL(CM_ERR_NOMEM, "cpr: out of memory");
+        memset(s->acc, 0, (size_t)s->nbr * bs * sizeof(double));
+        acc = s->acc;
     }
+    int finite;
+    switch (nb) {
+    case 3: finite = scan_rows(a, s->rin, s->t, acc, 3); break;
+    default: finite = scan_rows(a, s->rin, s->t, acc, nb); break;
+    }
+    if (!finite)
+        for (long k = 0; k < a->nnz; k++)
+            if (!isfinite(a->val[k]))
+                CM_FAIL(CM_NOT_CONVERGED, "linear solve: matrix entry %ld is not finite", k);
+    s->acc_valid = acc != NULL;
+    return CM_OK;
+}
+
+/* The scaled matrix and its block ILU(0), after ilu_scan. */
+static int ilu_factor(cm_linsolver *s, const cm_sparse *a)
+{
+    const int n = a->n, bs = s->nb_built * s->nb_built;
+    s->ilu_ok = 0;
+    s->perturbed = 0;
+    /* row equilibration, then column scaling of the row-scaled matrix */
     for (int i = 0; i < n; i++) {
-        if (s->rs[i] == 0) CM_FAIL(CM_NOT_CONVERGED, "linear solve: matrix is singular (row %d is zero)", i);
-        s->rs[i] = 1 / s->rs[i];
+        if (s->t[i] == 0) CM_FAIL(CM_NOT_CONVERGED, "linear solve: matrix is singular (row %d is zero)", i);
+        s->rs[i] = 1 / s->t[i];
     }
     for (int c = 0; c < n; c++) {
         double m = 0;
@@ -696,7 +756,6 @@ static int ilu_factor(cm_linsolver *s, const cm_sparse *a)
         if (m == 0) CM_FAIL(CM_NOT_CONVERGED, "linear solve: matrix is singular (column %d is zero)", c);
         s->cs[c] = 1 / m;
     }
-    const int bs = s->nb * s->nb;
     /* (a flow Jacobian's pattern holds whole blocks: then every entry is written below, and
      * clearing 1.7e6 values first was 1 % of bench-3d-30's instructions) */
     if (!s->as_full) memset(s->as, 0, (size_t)s->nnzb * bs * sizeof(double));
@@ -849,6 +908,7 @@ static int cpr_acc_blocks(cm_linsolver *s)
 {
     const int nb = s->nb_built, bs = nb * nb;
     const cm_sparse *a = s->a;
+    if (s->acc_valid) return CM_OK; /* formed by ilu_factor's first pass */
     if (!s->acc && !(s->acc = malloc((size_t)s->nbr * bs * sizeof(double)))) CM_FAIL(CM_ERR_NOMEM, "cpr: out of memory");
     memset(s->acc, 0, (size_t)s->nbr * bs * sizeof(double));
     /* (the rows' places in their blocks from ilu_build's rin: the modulo here by a block
@@ -858,6 +918,30 @@ static int cpr_acc_blocks(cm_linsolver *s)
         for (int k = a->colptr[c]; k < a->colptr[c + 1]; k++) blk[s->rin[k] * nb] += a->val[k];
     }
     return CM_OK;
+}
+
+/* apc of cpr_resid: column p_j of every block of A_s times the stage's unit pf_j (0 when
+ * block j has no pressure); the block column's index and unit read once a block (9.4e6
+ * instructions a set-up on bench-3d-30 when read for every entry, callgrind) */
+KERNEL void cpr_apc(cm_linsolver *s, int nb)
+{
+    const int bs = nb * nb;
+    const int *restrict bcol = s->bcol, *restrict pcol = s->pcol;
+    const double *restrict as = s->as, *restrict pf = s->pf;
+    double *restrict apc = s->apc;
+    const long nnzb = s->nnzb;
+    for (long q = 0; q < nnzb; q++) {
+        const int j = bcol[q], pj = pcol[j];
+        double *c = &apc[q * nb];
+        if (pj < 0) {
+            UNROLL
+            for (int e = 0; e < nb; e++) c[e] = 0;
+            continue;
+        }
+        const double *blk = &as[q * bs + pj], f = pf[j];
+        UNROLL
+        for (int e = 0; e < nb; e++) c[e] = blk[e * nb] * f;
+    }
 }
 
 static int cpr_setup(cm_linsolver *s)
@@ -927,12 +1011,10 @@ static int cpr_setup(cm_linsolver *s)
         rows += p >= 0;
     }
     s->cpr_rows = rows;
-    for (int i = 0; i < nbr; i++)
-        for (int q = s->bptr[i]; q < s->bptr[i + 1]; q++) {
-            const int pj = s->pcol[s->bcol[q]];
-            const double *blk = &s->as[(long)q * bs];
-            for (int e = 0; e < nb; e++) s->apc[(long)q * nb + e] = pj < 0 ? 0 : blk[e * nb + pj] * s->pf[s->bcol[q]];
-        }
+    switch (nb) {
+    case 3: cpr_apc(s, 3); break;
+    default: cpr_apc(s, nb); break;
+    }
     if (s->pstage != CM_CPR_P_AMG && !s->plu_off) {
         int rc = cpr_lu(s);
         if (rc) return rc;
@@ -1021,7 +1103,7 @@ KERNEL void cpr_resid(const cm_linsolver *s, const double *r, const double *xp, 
  * the pressure columns only, so A_s z1 takes one column of every block. z must not alias r. */
 static void cpr_apply(cm_linsolver *s, const double *r, double *z)
 {
-    const int nb = s->nb_built, nbr = s->nbr, n = s->n;
+    const int nb = s->nb_built, nbr = s->nbr;
     for (int i = 0; i < nbr; i++) {
         const int p = s->pcol[i];
         double v = 0;
@@ -1042,8 +1124,7 @@ static void cpr_apply(cm_linsolver *s, const double *r, double *z)
     default: cpr_resid(s, r, xp, z2, nb); break;
     }
     for (int i = 0; i < nbr; i++) xp[i] *= s->pcol[i] >= 0 ? s->pf[i] : 0;
-    prec_apply(s, z2, z2);
-    for (int l = 0; l < n; l++) z[l] = z2[l];
+    prec_apply(s, z2, z); /* (into z: ilu0_apply takes x != b; no copy of z2) */
     for (int i = 0; i < nbr; i++) if (s->pcol[i] >= 0) z[i * nb + s->pcol[i]] += xp[i];
 }
 
@@ -1078,10 +1159,19 @@ static int ilu_solve(cm_linsolver *s, const double *b, double *x)
         for (int i = 0; i < n; i++) V[i] = r[i] / beta;
         g[0] = beta;
         int j = 0;
+        /* zok: every M^-1 v_j of this cycle is kept in Z, so the update needs no further
+         * preconditioner application (flexible-GMRES storage, Saad 1993, with a fixed M:
+         * the same iterates up to rounding); one M^-1 a cycle was 1 / 7.3 of bench-3d-30's
+         * preconditioner work (~6 iterations a solve). Without memory for Z, or when not
+         * asked for (cm_linsolver_set_gmres_keep): as before, bit for bit. */
+        int zok = s->keep_z && s->Z != NULL;
         for (; j < m && it < max_iter; j++) {
             double *vj = &V[(long)j * n], *w = &V[(long)(j + 1) * n];
-            precond(s, vj, t);
-            mat_apply(s, t, w);
+            if (zok && !s->Z[j]) s->Z[j] = malloc((size_t)n * sizeof(double));
+            zok = zok && s->Z[j];
+            double *zj = zok ? s->Z[j] : t;
+            precond(s, vj, zj);
+            mat_apply(s, zj, w);
             it++;
             /* modified Gram-Schmidt, repeated once when cancellation is large (measured:
              * a chunked classical Gram-Schmidt was no faster here); each projection's sweep
@@ -1131,13 +1221,20 @@ static int ilu_solve(cm_linsolver *s, const double *b, double *x)
             for (int l = i + 1; l < j; l++) v -= H[i * m + l] * yv[l];
             yv[i] = H[i * m + i] != 0 ? v / H[i * m + i] : 0;
         }
-        memset(r, 0, (size_t)n * sizeof(double));
-        for (int i = 0; i < j; i++) {
-            const double *vi = &V[(long)i * n];
-            for (int l = 0; l < n; l++) r[l] += yv[i] * vi[l];
+        if (zok) {
+            for (int i = 0; i < j; i++) {
+                const double *zi = s->Z[i];
+                for (int l = 0; l < n; l++) y[l] += yv[i] * zi[l];
+            }
+        } else {
+            memset(r, 0, (size_t)n * sizeof(double));
+            for (int i = 0; i < j; i++) {
+                const double *vi = &V[(long)i * n];
+                for (int l = 0; l < n; l++) r[l] += yv[i] * vi[l];
+            }
+            precond(s, r, t);
+            for (int l = 0; l < n; l++) y[l] += t[l];
         }
-        precond(s, r, t);
-        for (int l = 0; l < n; l++) y[l] += t[l];
         /* true residual */
         mat_apply(s, y, t);
         for (int i = 0; i < n; i++) r[i] = s->rs[i] * b[i] - t[i];
@@ -1203,6 +1300,14 @@ int cm_linsolver_set_pressure_reuse(cm_linsolver *s, int max_reuse)
     return CM_OK;
 }
 
+int cm_linsolver_set_gmres_keep(cm_linsolver *s, int keep)
+{
+    if (keep != 0 && keep != 1) CM_FAIL(CM_ERR_INTERNAL, "linsolver: gmres keep %d not 0 or 1", keep);
+    s->keep_z = keep;
+    if (!keep) krylov_z_free(s);
+    return CM_OK;
+}
+
 int cm_linsolver_set_pressure_solver(cm_linsolver *s, cm_cpr_pressure k)
 {
     if (k != CM_CPR_P_AMG && k != CM_CPR_P_LU && k != CM_CPR_P_AUTO)
@@ -1243,6 +1348,7 @@ int cm_linsolver_set_iter(cm_linsolver *s, double rtol, int max_iter, int restar
     if (restart > CM_GMRES_MAX_RESTART)
         CM_FAIL(CM_ERR_INTERNAL, "linsolver: restart %d above %d", restart, CM_GMRES_MAX_RESTART);
     if (restart > 0 && restart != s->restart) {
+        krylov_z_free(s); /* (sized by the old restart) */
         s->restart = restart;
         free(s->V); free(s->H); free(s->g); free(s->gc); free(s->gs); free(s->y);
         s->V = s->H = s->g = s->gc = s->gs = s->y = NULL;
@@ -1417,9 +1523,12 @@ int cm_linsolver_forget(cm_linsolver *s)
 
 int cm_linsolver_factor(cm_linsolver *s, const cm_sparse *a)
 {
-    for (long k = 0; k < a->nnz; k++)
-        if (!isfinite(a->val[k]))
-            CM_FAIL(CM_NOT_CONVERGED, "linear solve: matrix entry %ld is not finite", k);
+    /* (the iterative kinds check in ilu_scan's pass, with the same message) */
+    if (s->kind == CM_LS_ILU_GMRES || s->kind == CM_LS_CPR_AMG) CM_TRY(ilu_scan(s, a));
+    else
+        for (long k = 0; k < a->nnz; k++)
+            if (!isfinite(a->val[k]))
+                CM_FAIL(CM_NOT_CONVERGED, "linear solve: matrix entry %ld is not finite", k);
     s->a = a;
     if (s->kind == CM_LS_ILU_GMRES) return ilu_factor(s, a);
     if (s->kind == CM_LS_CPR_AMG) {

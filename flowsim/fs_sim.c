@@ -30,7 +30,7 @@
 /* ... and where only one of the two cells holds the phase (field-class3-rz, see
  * fs_upstream_weight). */
 #define UPW_PA_MIN 0.05
-#define FS_AMG_REUSE 3 /* see fs_sim_create */
+#define FS_AMG_REUSE 12 /* see fs_sim_create (3 when each step built its own hierarchy) */
 /* Inexact Newton (Eisenstat & Walker 1996, SIAM J. Sci. Comput. 17(1), choice 2 with gamma
  * 0.9, alpha 2 and their safeguard): the iterative linear solve of Newton iteration k stops
  * at the relative residual eta_k = 0.9 (|R_k| / |R_k-1|)^2, at most FS_ETA_MAX (the first
@@ -107,10 +107,12 @@ struct fs_sim {
     /* each cell's property evaluations at its iterate (apply_update), which the Jacobian's
      * perturbations reuse where their inputs did not move (fs_sec_memo) */
     fs_sec_memo *memo;
-    int amg_reuse;            /* set-ups of a step that may reuse its first AMG hierarchy */
+    int amg_reuse;            /* set-ups that may reuse the last fresh AMG hierarchy */
+    int amg_across;           /* ... across time steps (else each step's first set-up is fresh) */
     double eta_max;           /* inexact Newton: largest linear forcing term (0: every solve to the solver's 1e-10) */
     double *dsec;             /* jacobian: each cell's secondaries' changes per unit PV increment (n q FI_N) */
     int jac_flux_fd;          /* HBSIM_JAC_FLUX_FD=1: flux derivatives by differences (jacobian) */
+    int jac_direct;           /* the connection blocks of J are distinct: jacobian writes every entry (no clear) */
 };
 
 const fs_model *fs_sim_model(const fs_sim *s) { return s->m; }
@@ -188,6 +190,10 @@ static int build_matrix(fs_sim *s)
                 s->slot_21[(e * q + a) * q + b] = cm_sparse_slot(s->J, q * j + a, q * i + b);
             }
     }
+    /* every entry of J is in one cell block or one connection block (no two connections of
+     * the same two cells, none of a cell with itself): jacobian then writes each entry
+     * instead of clearing J first */
+    s->jac_direct = cm_sparse_nnz(s->J) == (long)q * q * (n + 2L * nc);
     /* the solver (make_solver, which fs_sim_reset calls too): GMRES restart 90 instead of 30
      * (ignored by the direct solvers): on days 30-120 of
      * cases/field-class3-rz.ini (232 solves, 10080 cells) the CPR GMRES took 87 iterations
@@ -334,6 +340,19 @@ static int sim_create(const fs_model *m, int with_linear, fs_sim **out)
         s->cr[c].comp_1_pa = s->cr[c].mat->comp_1_pa;
         s->cr[c].expan_1_k = s->cr[c].mat->expan_1_k;
     }
+    /* AMG hierarchy reuse only on 3D-like meshes, more than 2.5 connections a cell (a 2D
+     * grid has ~2, a 3D one ~3): on the r-z cases/field-class3-rz.ini building at every
+     * Newton iteration costs fewer instructions (callgrind, days 730-760: 31.2e9 -> 27.9e9;
+     * GMRES 44 -> 40 a solve) and less CPU (days 0-60: 40.6 -> 35.3 s), where bench-3d-30
+     * keeps it (2.03 s against 2.29 s without); HBSIM_AMG_REUSE overrides. Before
+     * make_solver (build_matrix), which passes it to the solver. */
+    const int reuse_default = (double)s->n_conn > 2.5 * s->n ? FS_AMG_REUSE : 0;
+    s->amg_reuse = getenv("HBSIM_AMG_REUSE") ? atoi(getenv("HBSIM_AMG_REUSE")) : reuse_default;
+    if (s->amg_reuse < 0) s->amg_reuse = 0;
+    /* ... and kept across time steps there (a step no longer starts with a fresh one):
+     * bench-3d-30, 4 -> 1 AMG set-ups in 12 Newton iterations, GMRES iterations 76 -> 78;
+     * HBSIM_AMG_ACROSS=0 builds one at each step's first iteration as before */
+    s->amg_across = getenv("HBSIM_AMG_ACROSS") ? atoi(getenv("HBSIM_AMG_ACROSS")) == 1 : reuse_default > 0;
     int rc = with_linear ? build_matrix(s) : CM_OK;
     if (rc) { fs_sim_free(s); return rc; }
     s->dt = m->dt_init_s;
@@ -346,14 +365,6 @@ static int sim_create(const fs_model *m, int with_linear, fs_sim **out)
             s->energy_cap += vol[c] * (1 - mt->phi0) * mt->rho_r * mt->c_r * 10.0;
     }
     s->debug = getenv("HBSIM_DEBUG") ? atoi(getenv("HBSIM_DEBUG")) : 0;
-    /* AMG hierarchy reuse only on 3D-like meshes, more than 2.5 connections a cell (a 2D
-     * grid has ~2, a 3D one ~3): on the r-z cases/field-class3-rz.ini building at every
-     * Newton iteration costs fewer instructions (callgrind, days 730-760: 31.2e9 -> 27.9e9;
-     * GMRES 44 -> 40 a solve) and less CPU (days 0-60: 40.6 -> 35.3 s), where bench-3d-30
-     * keeps it (2.03 s against 2.29 s without); HBSIM_AMG_REUSE overrides */
-    const int reuse_default = (double)s->n_conn > 2.5 * s->n ? FS_AMG_REUSE : 0;
-    s->amg_reuse = getenv("HBSIM_AMG_REUSE") ? atoi(getenv("HBSIM_AMG_REUSE")) : reuse_default;
-    if (s->amg_reuse < 0) s->amg_reuse = 0;
     s->eta_max = getenv("HBSIM_NEWTON_FORCING") ? atof(getenv("HBSIM_NEWTON_FORCING")) : FS_ETA_MAX;
     if (!(s->eta_max > 0 && s->eta_max < 1)) s->eta_max = 0;
     s->jac_flux_fd = getenv("HBSIM_JAC_FLUX_FD") && atoi(getenv("HBSIM_JAC_FLUX_FD")) == 1;
@@ -366,6 +377,13 @@ static int make_solver(fs_sim *s)
 {
     CM_TRY(cm_linsolver_create(s->m->linear, s->J, &s->ls));
     CM_TRY(cm_linsolver_set_pressure_solver(s->ls, s->m->cpr_pressure));
+    CM_TRY(cm_linsolver_set_pressure_reuse(s->ls, s->amg_reuse));
+    /* GMRES keeps its preconditioned vectors on 3D-like meshes (amg_reuse's rule): one fewer
+     * CPR application a solve, bench-3d-30 88 -> 76 (the fields within 3e-9 relative, 12
+     * Newton iterations). Not on the 2D / r-z ones: on cases/field-class3-rz.ini the rounding
+     * it changes moved Newton's counts (1978 -> 2003 iterations, 346 -> 354 steps; V_P +1.8e-4)
+     * for 2.8 % less CPU, so they keep the default's numbers bit for bit */
+    CM_TRY(cm_linsolver_set_gmres_keep(s->ls, (double)s->n_conn > 2.5 * s->n));
     CM_TRY(cm_linsolver_set_pressure_weights(s->ls, s->m->cpr_weights));
     CM_TRY(cm_linsolver_set_pressure_sweeps(s->ls, s->m->amg_sweeps));
     CM_TRY(cm_linsolver_set_iter(s->ls, 0, 0, 90)); /* build_matrix says why 90 */
@@ -997,11 +1015,16 @@ static int jacobian(fs_sim *s)
 {
     const int q = s->neq;
     double *val = cm_sparse_values(s->J);
-    cm_sparse_zero(s->J);
     double R1[NA], F1[NA], f0[FI_N], f1[FI_N];
     fs_sec pert;
     const unsigned char *fx = s->m->cell_fixed;
     const int fd_flux = s->jac_flux_fd;
+    /* Without the clear (jac_direct): the first contribution to an entry is written as
+     * 0.0 + d (0.0 - d), the bits the clear and the += gave, signed zeros included; entries
+     * nothing writes (a held cell's blocks) are set to 0 below or by fixed_rows. Clearing
+     * 13 MB a Newton iteration on bench-3d-30 was 1.2 % of its instructions (callgrind). */
+    const int direct = s->jac_direct && !fd_flux;
+    if (!direct) cm_sparse_zero(s->J);
     for (int c = 0; c < s->n; c++) {
         double *dsec = &s->dsec[(size_t)c * q * FI_N];
         if (fx && fx[c]) { /* held: its columns multiply dx = 0 */
@@ -1023,7 +1046,10 @@ static int jacobian(fs_sim *s)
                 if (rc) { cm_error_prefix("Jacobian, cell %d (state %s)", c, fs_state_name(s->st[c])); return rc; }
             }
             local_terms(s, c, &pert, R1);
-            for (int k = 0; k < q; k++) val[s->slot_d[(c * q + k) * q + j]] += (R1[k] - R0[k]) / h;
+            if (direct)
+                for (int k = 0; k < q; k++) val[s->slot_d[(c * q + k) * q + j]] = 0.0 + (R1[k] - R0[k]) / h;
+            else
+                for (int k = 0; k < q; k++) val[s->slot_d[(c * q + k) * q + j]] += (R1[k] - R0[k]) / h;
             if (!fd_flux) {
                 flux_fields(&pert, f1);
                 for (int f = 0; f < FI_N; f++) dsec[j * FI_N + f] = (f1[f] - f0[f]) / h;
@@ -1049,10 +1075,22 @@ static int jacobian(fs_sim *s)
     for (int e = 0; !fd_flux && e < s->n_conn; e++) {
         const int a = s->conn[e].c1, b = s->conn[e].c2;
         const int ha = !fx || !fx[a], hb = !fx || !fx[b];
-        if (!ha && !hb) continue;
+        if (!ha && !hb) continue; /* both rows are fixed_rows' */
         double Ja[NA * NA], Jb[NA * NA];
         flux_jac(s, e, &s->sec[a], &s->sec[b], &s->dsec[(size_t)a * q * FI_N], &s->dsec[(size_t)b * q * FI_N], Ja, Jb);
         /* R_a += dt F, R_b -= dt F */
+        if (direct) {
+            for (int k = 0; k < q; k++)
+                for (int j = 0; j < q; j++) {
+                    const long o = (long)(e * q + k) * q + j;
+                    const double da = s->dt * Ja[k * q + j], db = s->dt * Jb[k * q + j];
+                    if (ha) val[s->slot_d[(a * q + k) * q + j]] += da;
+                    val[s->slot_21[o]] = ha ? 0.0 - da : 0.0; /* row b, column a */
+                    val[s->slot_12[o]] = hb ? 0.0 + db : 0.0; /* row a, column b (fixed_rows' when a is held) */
+                    if (hb) val[s->slot_d[(b * q + k) * q + j]] -= db;
+                }
+            continue;
+        }
         for (int k = 0; k < q; k++)
             for (int j = 0; j < q; j++) {
                 const long o = (long)(e * q + k) * q + j;
@@ -1200,8 +1238,9 @@ static int newton(fs_sim *s, int limit, int *iters, int *conv, double *norm_out)
         memset(s->flips, 0, sizeof(int) * (size_t)s->n);
         /* a fresh AMG hierarchy at the step's first factorisation, reused by later ones
          * while it converges (common/sparse.h; FS_AMG_REUSE): bench-3d-30, 8 of 12
-         * set-ups reused, GMRES iterations 154 -> 163, whole run 0.96x CPU (0.90-0.97) */
-        int rc = cm_linsolver_set_pressure_reuse(s->ls, s->amg_reuse);
+         * set-ups reused, GMRES iterations 154 -> 163, whole run 0.96x CPU (0.90-0.97);
+         * on 3D-like meshes now kept across steps (amg_across, fs_sim_create) */
+        int rc = s->amg_across ? CM_OK : cm_linsolver_set_pressure_reuse(s->ls, s->amg_reuse);
         if (rc) return rc;
     }
     for (int it = 0; it <= limit; it++) {
