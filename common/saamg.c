@@ -420,10 +420,20 @@ static int galerkin(const csr *A, const csr *P, const int *cagg, int na, csr *C)
         }
         rank[a]++;
     }
+    /* sized for ~32 coupled aggregates an aggregate (25 on the 40^3 oedometer's first coarse
+     * level) of at most SA_MAX_MODES^2 values a block: growing the pool by doubling from a
+     * small start copied it and faulted its pages twice (a tenth of the run's page faults,
+     * perf); the untouched tail of an overestimate costs no page */
     long hs = 1024;
-    while (hs < 4L * na) hs <<= 1;
+    while (hs < 64L * na) hs <<= 1;
     t.hs = 0;
     if (gblocks_rehash(&t, hs) != CM_OK) goto nomem;
+    t.pool_cap = 32L * SA_MAX_MODES * SA_MAX_MODES * a1;
+    t.pool = cm_hugepage_advise(malloc((size_t)t.pool_cap * sizeof(double)), (size_t)t.pool_cap * sizeof(double));
+    t.cap = 32L * a1;
+    t.bk = malloc((size_t)t.cap * sizeof(int)); t.bj = malloc((size_t)t.cap * sizeof(int));
+    t.boff = malloc((size_t)t.cap * sizeof(long));
+    if (!t.pool || !t.bk || !t.bj || !t.boff) goto nomem;
     for (int i0 = 0; i0 < n;) {
         int g = 1;
         while (i0 + g < n && ag[i0 + g] == i0) g++;
@@ -837,9 +847,10 @@ static int aggregate(const csr *A, const nodes *g, double theta, int *agg, int *
         if (ns + nl > cap) {
             long nc = cap ? 2 * cap : 32L * nn + 64;
             while (nc < ns + nl) nc *= 2;
-            int *t1 = realloc(sj, (size_t)nc * sizeof(int));
+            /* huge pages: the strong graph of the finest level is 26 MB at 40^3 */
+            int *t1 = cm_hugepage_advise(realloc(sj, (size_t)nc * sizeof(int)), (size_t)nc * sizeof(int));
             if (t1) sj = t1;
-            double *t2 = realloc(sw, (size_t)nc * sizeof(double));
+            double *t2 = cm_hugepage_advise(realloc(sw, (size_t)nc * sizeof(double)), (size_t)nc * sizeof(double));
             if (t2) sw = t2;
             if (!t1 || !t2) { rc = cm_error_set_at(__FILE__, __LINE__, CM_ERR_NOMEM, "saamg: out of memory"); goto out; }
             cap = nc;
@@ -1238,7 +1249,7 @@ int cm_saamg_create(int n, const int *colptr, const int *rowind, const double *v
     if ((rc = level_work(&a->L[0])) != CM_OK) goto fail;
     /* node structure and near-null space of the finest level */
     dn = malloc((size_t)n * sizeof(int));
-    B = malloc((size_t)n * SA_MAX_MODES * sizeof(double));
+    B = cm_hugepage_advise(malloc((size_t)n * SA_MAX_MODES * sizeof(double)), (size_t)n * SA_MAX_MODES * sizeof(double));
     w1 = malloc((size_t)n * sizeof(double));
     w2 = malloc((size_t)n * sizeof(double));
     if (!dn || !B || !w1 || !w2) goto nomem;

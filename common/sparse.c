@@ -156,9 +156,9 @@ int cm_sparse_create(int n, long n_pairs, const int *rows, const int *cols, cm_s
     return CM_OK;
 }
 
-int cm_sparse_create_csc(int n, const long *colptr, const int *rowind, cm_sparse **out)
+/* The checks of a CSC pattern (cm_sparse_create_csc's contract, sparse.h). */
+static int csc_check(int n, const long *colptr, const int *rowind)
 {
-    *out = NULL;
     if (n <= 0 || colptr[0] != 0 || colptr[n] > INT_MAX) CM_FAIL(CM_ERR_INTERNAL, "sparse: bad CSC pattern (n = %d)", n);
     for (int c = 0; c < n; c++) {
         int diag = 0;
@@ -170,19 +170,40 @@ int cm_sparse_create_csc(int n, const long *colptr, const int *rowind, cm_sparse
         }
         if (!diag) CM_FAIL(CM_ERR_INTERNAL, "sparse: column %d has no diagonal entry", c);
     }
+    return CM_OK;
+}
+
+/* A checked pattern's matrix with the row array `own` (NULL: a copy of rowind). */
+static int csc_make(int n, const long *colptr, const int *rowind, int *own, cm_sparse **out)
+{
     long nnz = colptr[n];
     cm_sparse *a = calloc(1, sizeof *a);
-    if (!a) CM_FAIL(CM_ERR_NOMEM, "sparse: out of memory");
+    if (!a) { free(own); CM_FAIL(CM_ERR_NOMEM, "sparse: out of memory"); }
     a->n = n;
     a->nnz = nnz;
     a->colptr = malloc(((size_t)n + 1) * sizeof(int));
-    a->rowind = malloc((size_t)(nnz > 0 ? nnz : 1) * sizeof(int));
+    a->rowind = own ? own : malloc((size_t)(nnz > 0 ? nnz : 1) * sizeof(int));
     a->val = calloc((size_t)(nnz > 0 ? nnz : 1), sizeof(double));
     if (!a->colptr || !a->rowind || !a->val) { cm_sparse_free(a); CM_FAIL(CM_ERR_NOMEM, "sparse: out of memory for %ld entries", nnz); }
     for (int c = 0; c <= n; c++) a->colptr[c] = (int)colptr[c];
-    memcpy(a->rowind, rowind, (size_t)nnz * sizeof(int));
+    if (!own) memcpy(a->rowind, rowind, (size_t)nnz * sizeof(int));
     *out = a;
     return CM_OK;
+}
+
+int cm_sparse_create_csc(int n, const long *colptr, const int *rowind, cm_sparse **out)
+{
+    *out = NULL;
+    CM_TRY(csc_check(n, colptr, rowind));
+    return csc_make(n, colptr, rowind, NULL, out);
+}
+
+int cm_sparse_create_csc_owned(int n, const long *colptr, int *rowind, cm_sparse **out)
+{
+    *out = NULL;
+    int rc = csc_check(n, colptr, rowind);
+    if (rc != CM_OK) { free(rowind); return rc; }
+    return csc_make(n, colptr, rowind, rowind, out);
 }
 
 void cm_sparse_free(cm_sparse *a)

@@ -103,6 +103,10 @@ int cm_sparse_create(int n, long n_pairs, const int *rows, const int *cols, cm_s
  * CM_ERR_INTERNAL when it is not. For callers that know their graph (mechsim's zone-node
  * connectivity): no pair list, no sort. */
 int cm_sparse_create_csc(int n, const long *colptr, const int *rowind, cm_sparse **out);
+/* The same, taking rowind (malloc'd, at least colptr[n] entries) as the pattern's own row
+ * index array instead of copying it (freed here when the pattern is refused): no second copy
+ * of a large pattern (64 MB at mechsim's 40^3 oedometer). */
+int cm_sparse_create_csc_owned(int n, const long *colptr, int *rowind, cm_sparse **out);
 void cm_sparse_free(cm_sparse *a);
 
 int cm_sparse_n(const cm_sparse *a);

@@ -144,9 +144,38 @@ int ms_elem_bmat(const ms_elem_kind *k, const double *xe, double *B, double *w, 
     return CM_OK;
 }
 
+/* The Gauss weights det J of a hexahedron alone: bmat_hex's J and det term for term (the same
+ * values, bit for bit), without the shape values, point coordinates and strain operators.
+ * Zone averages call it for every zone (results, porosity, histories: 3-5 times a zone a
+ * solve), where bmat_hex's general loops cost 11 000 instructions a call (callgrind, 20^3). */
+static int weights_hex(const double *xe, double *w)
+{
+    const double g = 1.0 / sqrt(3.0);
+    int ip = 0;
+    for (int gk = 0; gk < 2; gk++)
+        for (int gj = 0; gj < 2; gj++)
+            for (int gi = 0; gi < 2; gi++, ip++) {
+                double p0 = gi ? g : -g, p1 = gj ? g : -g, p2 = gk ? g : -g;
+                double j00 = 0, j01 = 0, j02 = 0, j10 = 0, j11 = 0, j12 = 0, j20 = 0, j21 = 0, j22 = 0;
+                for (int a = 0; a < 8; a++) {
+                    double f0 = 1 + HN[a][0] * p0, f1 = 1 + HN[a][1] * p1, f2 = 1 + HN[a][2] * p2;
+                    double d0 = 0.125 * HN[a][0] * f1 * f2, d1 = 0.125 * HN[a][1] * f0 * f2, d2 = 0.125 * HN[a][2] * f0 * f1;
+                    const double *x = xe + 3 * a;
+                    j00 += d0 * x[0]; j01 += d0 * x[1]; j02 += d0 * x[2];
+                    j10 += d1 * x[0]; j11 += d1 * x[1]; j12 += d1 * x[2];
+                    j20 += d2 * x[0]; j21 += d2 * x[1]; j22 += d2 * x[2];
+                }
+                double det = j00 * (j11 * j22 - j12 * j21) - j01 * (j10 * j22 - j12 * j20) + j02 * (j10 * j21 - j11 * j20);
+                if (!(det > 0.0))
+                    CM_FAIL(CM_ERR_INPUT, "zone with non-positive Jacobian (%g) at Gauss point %d", det, ip);
+                w[ip] = det;
+            }
+    return CM_OK;
+}
+
 int ms_elem_weights(const ms_elem_kind *k, const double *xe, double *w, double *vol_m3)
 {
-    CM_TRY(k->dim == 2 ? bmat_quad(k, xe, NULL, w, NULL, NULL) : bmat_hex(xe, NULL, w, NULL, NULL));
+    CM_TRY(k->dim == 2 ? bmat_quad(k, xe, NULL, w, NULL, NULL) : weights_hex(xe, w));
     double vol = 0.0;
     for (int ip = 0; ip < ms_elem_ngp(k); ip++) vol += w[ip];
     *vol_m3 = vol;

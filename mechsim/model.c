@@ -3,6 +3,7 @@
 #include "mechsim/model.h"
 #include "mechsim/ms_internal.h"
 #include "common/status.h"
+#include "common/hugepage.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -138,7 +139,8 @@ double ms_model_extent(const ms_model *m)
     return e;
 }
 
-#define ALLOC(p, n) do { (p) = calloc(((size_t)(n)) > 0 ? ((size_t)(n)) : 1u, sizeof *(p)); if (!(p)) goto nomem; } while (0)
+/* huge pages for the large arrays (the Gauss point state: 25 MB each at 40^3; common/hugepage.h) */
+#define ALLOC(p, n) do { (p) = cm_hugepage_advise(calloc(((size_t)(n)) > 0 ? ((size_t)(n)) : 1u, sizeof *(p)), sizeof *(p) * (size_t)(n)); if (!(p)) goto nomem; } while (0)
 
 int ms_model_alloc(ms_model *m)
 {

@@ -33,6 +33,7 @@ typedef struct {
     size_t ng;              /* Gauss points of the owned zones */
     double *sig_c, *eps_c, *epsp_c, *epeq_c; int *flags_c;
     double *sig_t, *eps_t, *epsp_t, *epeq_t; int *flags_t;
+    int c_borrowed;         /* the committed arrays point into the model's (its owned rows): read only */
     int n_plastic_now;
     int linear;             /* every zone elastic: one Newton correction balances a sub-step */
     int pc_its0, pc_last;   /* Krylov iterations right after the last PC set-up (-1: none), of the last solve */
@@ -100,7 +101,7 @@ static void mwork_free(mwork *w)
 {
     free(w->fixed); free(w->target); free(w->fext); free(w->f0); free(w->fint); free(w->fref);
     free(w->u0); free(w->uc);
-    free(w->sig_c); free(w->eps_c); free(w->epsp_c); free(w->epeq_c); free(w->flags_c);
+    if (!w->c_borrowed) { free(w->sig_c); free(w->eps_c); free(w->epsp_c); free(w->epeq_c); free(w->flags_c); }
     free(w->sig_t); free(w->eps_t); free(w->epsp_t); free(w->epeq_t); free(w->flags_t);
     if (w->ksp) KSPDestroy(&w->ksp);
     if (w->nsp) MatNullSpaceDestroy(&w->nsp);
@@ -665,19 +666,38 @@ static int linear_solve(const ms_mpi_part *p, mwork *w, ms_mpi_stats *st)
 }
 
 #define GP_COPY(dst, src, n) memcpy((dst), (src), sizeof(*(dst)) * (size_t)(n))
+#define GP_SWAP(a, b) do { void *t_ = (a); (a) = (b); (b) = t_; } while (0)
 #define WALLOC(ptr, n) do { (ptr) = calloc(((size_t)(n)) > 0 ? ((size_t)(n)) : 1u, sizeof *(ptr)); \
     if (!(ptr)) { rc = cm_error_set_at(__FILE__, __LINE__, CM_ERR_NOMEM, "out of memory"); goto done; } } while (0)
 
-static int work_alloc(const ms_model *m, const ms_mpi_part *p, mwork *w)
+/* The trial Gauss point state of the owned zones (every assembly writes all of it). */
+static int trial_alloc(mwork *w)
+{
+    int rc = CM_OK;
+    size_t ng = w->ng;
+    WALLOC(w->sig_t, 6 * ng); WALLOC(w->eps_t, 6 * ng); WALLOC(w->epsp_t, 6 * ng); WALLOC(w->epeq_t, ng); WALLOC(w->flags_t, ng);
+done:
+    return rc;
+}
+
+/* The node arrays, and with gp the Gauss point state: the committed one the model's own
+ * owned rows (read only, so a collapse leaves them as they were; the first commit makes the
+ * trial arrays the committed ones), the trial one allocated. ms_mpi_unbalanced needs no Gauss
+ * point state: allocating and copying it there and again in the solve was 0.7 s CPU and
+ * +150 MB a rank before the solve at 46^3 (MECHSIM_MPI_MEM=1, load 6). */
+static int work_alloc(const ms_model *m, const ms_mpi_part *p, mwork *w, int gp)
 {
     int rc = CM_OK;
     w->nd = m->nn * m->dim;
     w->ng = (size_t)(p->z1 - p->z0) * m->ngp;
-    size_t ng = w->ng;
     WALLOC(w->fixed, w->nd); WALLOC(w->target, w->nd); WALLOC(w->fext, w->nd); WALLOC(w->f0, w->nd);
     WALLOC(w->fint, w->nd); WALLOC(w->fref, m->nn); WALLOC(w->u0, w->nd); WALLOC(w->uc, w->nd);
-    WALLOC(w->sig_c, 6 * ng); WALLOC(w->eps_c, 6 * ng); WALLOC(w->epsp_c, 6 * ng); WALLOC(w->epeq_c, ng); WALLOC(w->flags_c, ng);
-    WALLOC(w->sig_t, 6 * ng); WALLOC(w->eps_t, 6 * ng); WALLOC(w->epsp_t, 6 * ng); WALLOC(w->epeq_t, ng); WALLOC(w->flags_t, ng);
+    if (!gp) return CM_OK;
+    size_t g0 = (size_t)p->z0 * m->ngp;
+    w->sig_c = m->sig + 6 * g0; w->eps_c = m->eps + 6 * g0; w->epsp_c = m->epsp + 6 * g0;
+    w->epeq_c = m->epeq + g0; w->flags_c = m->flags + g0;
+    w->c_borrowed = 1;
+    rc = trial_alloc(w);
 done:
     return rc;
 }
@@ -696,7 +716,7 @@ int ms_mpi_solve(ms_model *m, const ms_mpi_part *p, const ms_mpi_opts *o, double
     int nd = m->nn * m->dim;
     size_t g0 = (size_t)p->z0 * m->ngp;
     w.pc_its0 = -1;
-    int rc = cm_mpi_agree(p->comm, work_alloc(m, p, &w));
+    int rc = cm_mpi_agree(p->comm, work_alloc(m, p, &w, 1));
     ms_mpi_note(p, "work allocated");
     if (rc == CM_OK) rc = build_dofs(m, &w);                       /* same on every rank */
     if (rc == CM_OK) rc = cm_mpi_agree(p->comm, build_loads(m, p, &w));
@@ -729,9 +749,6 @@ int ms_mpi_solve(ms_model *m, const ms_mpi_part *p, const ms_mpi_opts *o, double
 
     GP_COPY(w.u0, m->u, nd);
     GP_COPY(w.uc, m->u, nd);
-    GP_COPY(w.sig_c, m->sig + 6 * g0, 6 * w.ng); GP_COPY(w.eps_c, m->eps + 6 * g0, 6 * w.ng);
-    GP_COPY(w.epsp_c, m->epsp + 6 * g0, 6 * w.ng); GP_COPY(w.epeq_c, m->epeq + g0, w.ng);
-    GP_COPY(w.flags_c, m->flags + g0, w.ng);
     if ((rc = cm_mpi_agree(p->comm, start_force(m, p, &w, NULL))) != CM_OK) goto done;
 
     double *u = m->u;
@@ -814,10 +831,17 @@ int ms_mpi_solve(ms_model *m, const ms_mpi_part *p, const ms_mpi_opts *o, double
         }
         cm_error_clear();
         if (ok) {
-            GP_COPY(w.sig_c, w.sig_t, 6 * w.ng); GP_COPY(w.eps_c, w.eps_t, 6 * w.ng);
-            GP_COPY(w.epsp_c, w.epsp_t, 6 * w.ng); GP_COPY(w.epeq_c, w.epeq_t, w.ng); GP_COPY(w.flags_c, w.flags_t, w.ng);
+            /* the trial state becomes the committed one (pointer swaps, solve.c); the model's
+             * own rows are never written before success */
+            GP_SWAP(w.sig_c, w.sig_t); GP_SWAP(w.eps_c, w.eps_t); GP_SWAP(w.epsp_c, w.epsp_t);
+            GP_SWAP(w.epeq_c, w.epeq_t); GP_SWAP(w.flags_c, w.flags_t);
+            if (w.c_borrowed) {
+                w.c_borrowed = 0;
+                w.sig_t = w.eps_t = w.epsp_t = w.epeq_t = NULL; w.flags_t = NULL;
+            }
             GP_COPY(w.uc, u, nd);
             lam_c = lam;
+            if (!w.sig_t && lam_c < 1.0 && (rc = cm_mpi_agree(p->comm, trial_alloc(&w))) != CM_OK) goto done;
             inf.substeps++;
             cuts_in_row = 0;
             dlam = fmin(2.0 * dlam, dlam0);
@@ -850,9 +874,11 @@ int ms_mpi_solve(ms_model *m, const ms_mpi_part *p, const ms_mpi_opts *o, double
         goto done;
     }
     /* success: the owned part of the state */
-    GP_COPY(m->sig + 6 * g0, w.sig_c, 6 * w.ng); GP_COPY(m->eps + 6 * g0, w.eps_c, 6 * w.ng);
-    GP_COPY(m->epsp + 6 * g0, w.epsp_c, 6 * w.ng); GP_COPY(m->epeq + g0, w.epeq_c, w.ng);
-    GP_COPY(m->flags + g0, w.flags_c, w.ng);
+    if (!w.c_borrowed) {
+        GP_COPY(m->sig + 6 * g0, w.sig_c, 6 * w.ng); GP_COPY(m->eps + 6 * g0, w.eps_c, 6 * w.ng);
+        GP_COPY(m->epsp + 6 * g0, w.epsp_c, 6 * w.ng); GP_COPY(m->epeq + g0, w.epeq_c, w.ng);
+        GP_COPY(m->flags + g0, w.flags_c, w.ng);
+    }
     memcpy(m->pp, m->pp_t, sizeof(double) * (size_t)m->nz);
     memcpy(m->temp, m->temp_t, sizeof(double) * (size_t)m->nz);
     for (int d = 0; d < nd; d++) if (w.fixed[d]) m->u[d] = w.target[d];
@@ -893,7 +919,7 @@ int ms_mpi_unbalanced(ms_model *m, const ms_mpi_part *p, double ratio[3])
     mwork w;
     memset(&w, 0, sizeof w);
     ratio[0] = ratio[1] = ratio[2] = NAN;
-    int rc = cm_mpi_agree(p->comm, work_alloc(m, p, &w));
+    int rc = cm_mpi_agree(p->comm, work_alloc(m, p, &w, 0));
     if (rc == CM_OK) rc = build_dofs(m, &w);
     if (rc == CM_OK) rc = cm_mpi_agree(p->comm, build_loads(m, p, &w));
     if (rc == CM_OK && VecCreateMPI(p->comm, (p->n1 - p->n0) * m->dim, w.nd, &w.R))

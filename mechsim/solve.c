@@ -295,6 +295,8 @@ typedef struct {
     /* committed (start of sub-step) and trial Gauss point state */
     double *sig_c, *eps_c, *epsp_c, *epeq_c; int *flags_c;
     double *sig_t, *eps_t, *epsp_t, *epeq_t; int *flags_t;
+    int c_borrowed;     /* the committed arrays are the model's own (m->sig ...): read, never
+                           written or freed here (the first sub-step's start state) */
     int n_plastic_now;
     int n_nonel;        /* zones of the last assembly with a point off the elastic D */
     geo_cache *g;       /* the workspace's zone caches (NULL: none) */
@@ -306,7 +308,7 @@ static void work_free(work *w)
 {
     free(w->eq); free(w->target); free(w->platen_eq); free(w->fext); free(w->f0); free(w->fint);
     free(w->fref); free(w->R); free(w->du); free(w->u0); free(w->uc); free(w->slots);
-    free(w->sig_c); free(w->eps_c); free(w->epsp_c); free(w->epeq_c); free(w->flags_c);
+    if (!w->c_borrowed) { free(w->sig_c); free(w->eps_c); free(w->epsp_c); free(w->epeq_c); free(w->flags_c); }
     free(w->sig_t); free(w->eps_t); free(w->epsp_t); free(w->epeq_t); free(w->flags_t);
     free(w->Ka); free(w->Ga);
     cm_linsolver_free(w->ls);
@@ -488,7 +490,7 @@ static int build_pattern(const ms_model *m, const work *w, cm_sparse **out)
     nbuf = malloc(sizeof(int) * (size_t)nbcap);
     if (!nbuf) { rc = CM_ERR_NOMEM; goto out; }
     cap = (long)neq * (dim == 3 ? 81 : 18) + 16;
-    rows = malloc(sizeof(int) * (size_t)cap);
+    rows = cm_hugepage_advise(malloc(sizeof(int) * (size_t)cap), sizeof(int) * (size_t)cap);
     if (!rows) { rc = CM_ERR_NOMEM; goto out; }
     colptr[0] = 0;
     for (int e = 0; e < neq; e++) {
@@ -542,7 +544,13 @@ static int build_pattern(const ms_model *m, const work *w, cm_sparse **out)
         if (!sorted) qsort(rr, (size_t)len, sizeof(int), cmp_row);
         colptr[e + 1] = nnz;
     }
-    rc = cm_sparse_create_csc(neq, colptr, rows, out);
+    /* the row array becomes the pattern's (no 64 MB copy at 40^3); trimmed to its length */
+    {
+        int *r2 = realloc(rows, sizeof(int) * (size_t)(nnz > 0 ? nnz : 1));
+        if (r2) rows = r2;
+        rc = cm_sparse_create_csc_owned(neq, colptr, rows, out);
+        rows = NULL;
+    }
 out:
     free(nzp); free(ep); free(nzl); free(edl); free(nmark); free(rmark); free(colptr); free(rows); free(nbuf);
     if (rc == CM_ERR_NOMEM) CM_FAIL(CM_ERR_NOMEM, "out of memory for the stiffness pattern (%d equations)", neq);
@@ -1099,8 +1107,16 @@ int ms_model_solve_with(ms_model *m, ms_solver *ws, double ratio_target, int max
     WALLOC(w.eq, nd); WALLOC(w.target, nd); WALLOC(w.platen_eq, m->n_bc + 1);
     WALLOC(w.fext, nd); WALLOC(w.f0, nd); WALLOC(w.fint, nd); WALLOC(w.fref, m->nn);
     WALLOC(w.u0, nd); WALLOC(w.uc, nd); WALLOC(w.Ka, m->nz); WALLOC(w.Ga, m->nz);
-    WALLOC(w.sig_c, 6 * ng); WALLOC(w.eps_c, 6 * ng); WALLOC(w.epsp_c, 6 * ng); WALLOC(w.epeq_c, ng); WALLOC(w.flags_c, ng);
-    WALLOC(w.sig_t, 6 * ng); WALLOC(w.eps_t, 6 * ng); WALLOC(w.epsp_t, 6 * ng); WALLOC(w.epeq_t, ng); WALLOC(w.flags_t, ng);
+    /* the Gauss point state: the first sub-step's committed state is the model's own arrays
+     * (read only: a collapse leaves them as they were), the trial state w's; the first commit
+     * makes the trial arrays the committed ones, a later sub-step gets new trial arrays, and
+     * success hands the committed arrays to the model (pointer swaps). Two copies of the
+     * state fewer than copying it in and out (6 x 25 MB at 40^3: fresh pages and memcpy were a
+     * fifth of that run's cycles, perf, docs/scaling.md) */
+    w.sig_c = m->sig; w.eps_c = m->eps; w.epsp_c = m->epsp; w.epeq_c = m->epeq; w.flags_c = m->flags;
+    w.c_borrowed = 1;
+#define GP_TRIAL() do { WALLOC(w.sig_t, 6 * ng); WALLOC(w.eps_t, 6 * ng); WALLOC(w.epsp_t, 6 * ng); WALLOC(w.epeq_t, ng); WALLOC(w.flags_t, ng); } while (0)
+    GP_TRIAL();
     if ((rc = build_dofs(m, &w)) != CM_OK) goto done;
     WALLOC(w.R, w.neq); WALLOC(w.du, w.neq);
     int geo_new = geo_build(&ws->geo, m);
@@ -1111,8 +1127,6 @@ int ms_model_solve_with(ms_model *m, ms_solver *ws, double ratio_target, int max
 
     GP_COPY(w.u0, m->u, nd);
     GP_COPY(w.uc, m->u, nd);
-    GP_COPY(w.sig_c, m->sig, 6 * ng); GP_COPY(w.eps_c, m->eps, 6 * ng); GP_COPY(w.epsp_c, m->epsp, 6 * ng);
-    GP_COPY(w.epeq_c, m->epeq, ng); GP_COPY(w.flags_c, m->flags, ng);
 
     /* f_0: internal force of the start state = f_int(u0, lam 0) with zero increment */
     if ((rc = start_force(m, &w, NULL)) != CM_OK) goto done;
@@ -1205,8 +1219,13 @@ int ms_model_solve_with(ms_model *m, ms_solver *ws, double ratio_target, int max
              * point's trial state, so swapping is a copy without the copying */
             GP_SWAP(w.sig_c, w.sig_t); GP_SWAP(w.eps_c, w.eps_t); GP_SWAP(w.epsp_c, w.epsp_t);
             GP_SWAP(w.epeq_c, w.epeq_t); GP_SWAP(w.flags_c, w.flags_t);
+            if (w.c_borrowed) {   /* the trial pointers are the model's now: not ours to write */
+                w.c_borrowed = 0;
+                w.sig_t = w.eps_t = w.epsp_t = w.epeq_t = NULL; w.flags_t = NULL;
+            }
             GP_COPY(w.uc, u, nd);
             lam_c = lam;
+            if (!w.sig_t && lam_c < 1.0) GP_TRIAL();
             inf.substeps++;
             cuts_in_row = 0;
             dlam = fmin(2.0 * dlam, dlam0);
@@ -1240,8 +1259,10 @@ int ms_model_solve_with(ms_model *m, ms_solver *ws, double ratio_target, int max
         goto done;
     }
     /* success: publish the state */
-    GP_COPY(m->sig, w.sig_c, 6 * ng); GP_COPY(m->eps, w.eps_c, 6 * ng); GP_COPY(m->epsp, w.epsp_c, 6 * ng);
-    GP_COPY(m->epeq, w.epeq_c, ng); GP_COPY(m->flags, w.flags_c, ng);
+    if (!w.c_borrowed) {   /* the committed arrays become the model's; its old ones are freed with w */
+        GP_SWAP(m->sig, w.sig_c); GP_SWAP(m->eps, w.eps_c); GP_SWAP(m->epsp, w.epsp_c);
+        GP_SWAP(m->epeq, w.epeq_c); GP_SWAP(m->flags, w.flags_c);
+    }
     memcpy(m->pp, m->pp_t, sizeof(double) * (size_t)m->nz);
     memcpy(m->temp, m->temp_t, sizeof(double) * (size_t)m->nz);
     for (int d = 0; d < nd; d++) if (w.eq[d] < 0) m->u[d] = w.target[d];
