@@ -23,9 +23,11 @@ static void zone_ev_sm(const ms_model *m, int z, double *ev, double *sm)
     *sm = (s[0] + s[1] + s[2]) / 3.0;
 }
 
-int ms_coupling_update_porosity(ms_model *m)
+int ms_coupling_update_porosity(ms_model *m) { return ms_coupling_update_porosity_range(m, 0, m->nz); }
+
+int ms_coupling_update_porosity_range(ms_model *m, int z0, int z1)
 {
-    for (int z = 0; z < m->nz; z++) {
+    for (int z = z0; z < z1; z++) {
         const ms_material *mt = &m->mat[m->zmat[z]];
         double ev, sm, phi = m->poro[z];
         zone_ev_sm(m, z, &ev, &sm);

@@ -16,6 +16,9 @@ typedef struct {
 } ms_coupling_out;
 
 int ms_coupling_update_porosity(ms_model *m);
+/* The same for the zones z0 .. z1 - 1 only (each MPI rank its own zones, mechsim/mpi_solve.h:
+ * the update of a zone reads that zone's state alone). */
+int ms_coupling_update_porosity_range(ms_model *m, int z0, int z1);
 /* CM_ERR_NUMERIC if any value is not finite. */
 int ms_coupling_fields(const ms_model *m, ms_coupling_out *o);
 

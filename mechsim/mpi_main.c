@@ -146,9 +146,9 @@ static int cmd_run(const char *scene, const char *out, double rtol)
                     "%d sub-steps, %d cuts, %d plastic zones, %.3f s (%d ranks, %s/%s, %ld Krylov iterations)\n",
                     r_init[0], r_init[1], si.ratio, si.newton, si.substeps, si.cuts, si.n_plastic, si.wall_s,
                     p.size, st.ksp_type, st.pc_type, st.ksp_its);
-            rc = ms_coupling_update_porosity(m);
         }
-        rc = cm_mpi_agree(comm, rc);
+        /* each rank its own zones' porosity, gathered into rank 0 (mpi_solve.h) */
+        rc = ms_mpi_update_porosity(m, &p, 0);
         if (rc == CM_OK && ms_model_resets_displacement(m)) ms_model_reset_displacement(m);
         if (rc == CM_OK && rank == 0) rc = ms_history_record(m);
         rc = cm_mpi_agree(comm, rc);

@@ -41,7 +41,7 @@ static int hook_solve(void *ctx, ms_model *m, double ratio_target, int max_newto
     rc = cm_mpi_agree(c->comm, ms_mpi_solve(m, &p, &o, ratio_target, max_newton, si, NULL));
     if (rc != CM_OK) return rc;
     rc = cm_mpi_agree(c->comm, ms_mpi_allgather_state(m, &p));
-    if (rc == CM_OK) rc = cm_mpi_agree(c->comm, ms_coupling_update_porosity(m));
+    if (rc == CM_OK) rc = cm_mpi_agree(c->comm, ms_mpi_update_porosity(m, &p, 1));
     return rc;
 }
 

@@ -7,6 +7,7 @@
  */
 #include "mechsim/mpi_solve.h"
 #include "mechsim/ms_internal.h"
+#include "mechsim/coupling.h"
 #include "mechsim/mat_elastic.h"
 #include "mechsim/mat_mohr_coulomb.h"
 #include "common/fsutil.h"
@@ -967,6 +968,15 @@ static int gather_state(ms_model *m, const ms_mpi_part *p, int all)
     CM_TRY(gather(p, m->flags, MPI_INT, g, 0, all));
     CM_TRY(gather(p, m->u, MPI_DOUBLE, m->dim, 1, all));
     return CM_OK;
+}
+
+int ms_mpi_update_porosity(ms_model *m, const ms_mpi_part *p, int all)
+{
+    CM_TRY(cm_mpi_agree(p->comm, ms_coupling_update_porosity_range(m, p->z0, p->z1)));
+    if (p->size == 1) return CM_OK;
+    CM_TRY(gather(p, m->poro, MPI_DOUBLE, 1, 0, all));
+    CM_TRY(gather(p, m->ev_last, MPI_DOUBLE, 1, 0, all));
+    return gather(p, m->pp_last, MPI_DOUBLE, 1, 0, all);
 }
 
 int ms_mpi_gather_state(ms_model *m, const ms_mpi_part *p) { return gather_state(m, p, 0); }

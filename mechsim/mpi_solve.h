@@ -73,5 +73,12 @@ int ms_mpi_gather_state(ms_model *m, const ms_mpi_part *p);
 /* The same into every rank's model (mechsim serve: every rank then holds the whole state,
  * as the serial program does, for the batch commands that follow). */
 int ms_mpi_allgather_state(ms_model *m, const ms_mpi_part *p);
+/* The porosity update after an equilibrium (coupling.h: ms_coupling_update_porosity) on the
+ * owned zones of each rank, agreed, then the updated porosity, volumetric strain and pore
+ * pressure of every zone (poro, ev_last, pp_last) gathered into rank 0 (all = 0) or every
+ * rank (all = 1); the owned zones' Gauss point state must be current on each rank. Rank 0
+ * updating every zone of the gathered state was 4 % of its instructions at 24^3
+ * (callgrind) and the same on one rank as on two. */
+int ms_mpi_update_porosity(ms_model *m, const ms_mpi_part *p, int all);
 
 #endif
