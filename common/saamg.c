@@ -1352,6 +1352,18 @@ int cm_saamg_update(cm_saamg *a, const double *val)
 /* ---------------------------------------------------------------------------------- */
 /* V-cycle                                                                             */
 
+/* A forward sweep from x = 0 (every V-cycle's first pre-smoothing): the entries right of the
+ * diagonal multiply unknowns still 0, so only the strictly lower part is read (rows are sorted
+ * on every level) - the same values but for the sign of a zero, half the sweep's bytes. */
+static void gs_from_zero(const csr *A, const long *dg, const double *b, double *x)
+{
+    for (int i = 0; i < A->n; i++) {
+        double s = b[i];
+        for (long k = A->rp[i]; k < dg[i]; k++) s -= A->v[k] * x[A->ci[k]];
+        x[i] = s / A->v[dg[i]];
+    }
+}
+
 static void gs(const csr *A, const long *dg, const double *b, double *x, int backward)
 {
     int n = A->n;
@@ -1410,7 +1422,10 @@ static void vcycle(cm_saamg *a, int l, const double *b, double *x)
         }
         return;
     }
-    for (int s = 0; s < a->o.nu; s++) smooth(L, b, x, 0);
+    for (int s = 0; s < a->o.nu; s++) {
+        if (s == 0 && !L->ln.nb) gs_from_zero(&L->A, L->dg, b, x);   /* x is 0 (memset above) */
+        else smooth(L, b, x, 0);
+    }
     matvec(&L->A, x, L->r);
     for (int i = 0; i < n; i++) L->r[i] = b[i] - L->r[i];
     level *C = &a->L[l + 1];
