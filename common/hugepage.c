@@ -2,7 +2,11 @@
 #include "hugepage.h"
 
 #include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 #include <sys/mman.h>
+#include <unistd.h>
 
 void *cm_hugepage_advise(void *p, size_t bytes)
 {
@@ -13,4 +17,26 @@ void *cm_hugepage_advise(void *p, size_t bytes)
     }
 #endif
     return p;
+}
+
+void cm_hugepage_reexec(char **argv)
+{
+#ifdef __linux__
+    const char *t = getenv("GLIBC_TUNABLES"), *pre = getenv("LD_PRELOAD");
+    if (getenv("HBSIM_NO_HUGETLB") || (t && strstr(t, "glibc.malloc.hugetlb")) ||
+        (pre && (strstr(pre, "vgpreload") || strstr(pre, "valgrind"))))
+        return;
+    char old[2048] = "", val[2100];
+    int had = t != NULL;
+    if (had) snprintf(old, sizeof old, "%s", t);
+    int n = had && old[0] ? snprintf(val, sizeof val, "%s:glibc.malloc.hugetlb=1", old)
+                          : snprintf(val, sizeof val, "glibc.malloc.hugetlb=1");
+    if (n <= 0 || (size_t)n >= sizeof val || setenv("GLIBC_TUNABLES", val, 1) != 0) return;
+    execv("/proc/self/exe", argv);
+    /* the exec failed: this process goes on as it was */
+    if (had) setenv("GLIBC_TUNABLES", old, 1);
+    else unsetenv("GLIBC_TUNABLES");
+#else
+    (void)argv;
+#endif
 }

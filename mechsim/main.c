@@ -15,6 +15,7 @@
 #include "common/fsutil.h"
 #include "common/sparse.h"
 #include "common/status.h"
+#include "common/hugepage.h"
 #include "common/version.h"
 #include "exchange/cmdline.h"
 
@@ -463,6 +464,8 @@ int main(int argc, char **argv)
     if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) { fputs(USAGE, stdout); return 0; }
     for (int i = 2; i < argc; i++)
         if (!strcmp(argv[i], "--version")) { puts(cm_version_string("mechsim", v, sizeof v)); return 0; }
+    /* the long-lived commands on huge pages (common/hugepage.h); not batch: a coupling call */
+    if (!strcmp(argv[1], "run") || !strcmp(argv[1], "bench") || !strcmp(argv[1], "serve")) cm_hugepage_reexec(argv);
     if (!strcmp(argv[1], "run")) return cmd_run(argc, argv);
     if (!strcmp(argv[1], "check")) return cmd_check(argc, argv);
     if (!strcmp(argv[1], "batch")) return cmd_batch(argc, argv);

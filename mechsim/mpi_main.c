@@ -24,6 +24,7 @@
 #include "mechsim/sav.h"
 #include "mechsim/summary.h"
 #include "common/fsutil.h"
+#include "common/hugepage.h"
 #include "common/status.h"
 #include "common/version.h"
 
@@ -99,6 +100,45 @@ static int write_mpi_json(const char *path, const ms_mpi_part *p, const ms_model
                                        : cm_error_set_at(__FILE__, __LINE__, CM_ERR_INTERNAL, "mpi.json too long");
     free(b);
     return rc;
+}
+
+/* PETSc's allocations through malloc with huge-page advice for the large ones
+ * (common/hugepage.h): the matrix and GAMG's hierarchy are most of a rank's memory, and their
+ * first-touch page faults were ~2.5-2.8 s of system time a rank at 46^3 on 1 and on 2 ranks
+ * alike (`/usr/bin/time` under mpiexec, load 16-19; 165 000-170 000 minor faults a rank), the
+ * part of the run that did not shrink with the ranks. PETSC_MEMALIGN is 16 here, which malloc
+ * gives. */
+static PetscErrorCode hp_malloc(size_t n, PetscBool clear, int line, const char fn[], const char file[], void **r)
+{
+    (void)line; (void)fn; (void)file;
+    if (!n) { *r = NULL; return 0; }
+    void *q = clear ? calloc(n, 1) : malloc(n);
+    if (!q) return PETSC_ERR_MEM;
+    *r = cm_hugepage_advise(q, n);
+    return 0;
+}
+
+static PetscErrorCode hp_free(void *q, int line, const char fn[], const char file[])
+{
+    (void)line; (void)fn; (void)file;
+    free(q);
+    return 0;
+}
+
+static PetscErrorCode hp_realloc(size_t n, int line, const char fn[], const char file[], void **r)
+{
+    (void)line; (void)fn; (void)file;
+    if (!n) { free(*r); *r = NULL; return 0; }
+    void *q = realloc(*r, n);
+    if (!q) return PETSC_ERR_MEM;
+    *r = cm_hugepage_advise(q, n);
+    return 0;
+}
+
+/* Before PetscInitialize (PETSc's rule); -malloc_debug and friends still replace it. */
+static void petsc_hugepages(void)
+{
+    if (!getenv("MECHSIM_MPI_PLAIN_MALLOC")) (void)PetscMallocSet(hp_malloc, hp_free, hp_realloc);
 }
 
 static int fail(int rank, int rc, const char *what)
@@ -215,6 +255,7 @@ int main(int argc, char **argv)
                PETSC_VERSION_MINOR, PETSC_VERSION_SUBMINOR);
         return 0;
     }
+    cm_hugepage_reexec(argv);   /* every MPI command is long-lived (common/hugepage.h) */
     int is_run = !strcmp(argv[1], "run"), is_serve = !strcmp(argv[1], "serve"), is_batch = !strcmp(argv[1], "batch");
     if (!is_run && !is_serve && !is_batch) {
         fprintf(stderr, "mechsim (MPI flavour): unknown command '%s': run, serve and batch run under MPI; "
@@ -243,6 +284,7 @@ int main(int argc, char **argv)
         /* OpenMPI: a rank waiting in a collective yields its core (a worker shares the
          * machine with flowsim and the coupler; mpiexec --mca or the environment override) */
         setenv("OMPI_MCA_mpi_yield_when_idle", "1", 0);
+        petsc_hugepages();
         if (PetscInitialize(&argc, &argv, NULL, NULL)) { fprintf(stderr, "mechsim %s: PETSc failed to start\n", argv[1]); return 1; }
         int ec = is_serve ? ms_mpi_serve(PETSC_COMM_WORLD, rtol) : ms_mpi_batch(PETSC_COMM_WORLD, rtol, na, args);
         PetscFinalize();
@@ -268,6 +310,7 @@ int main(int argc, char **argv)
         } else scene = argv[i];
     }
     if (!scene || !out) { fprintf(stderr, "mechsim run: need SCENE and --out DIR\n%s", USAGE); return 2; }
+    petsc_hugepages();
     if (PetscInitialize(&argc, &argv, NULL, NULL)) { fprintf(stderr, "mechsim run: PETSc failed to start\n"); return 1; }
     int ec = cmd_run(scene, out, rtol);
     PetscFinalize();

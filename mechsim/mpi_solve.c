@@ -11,6 +11,7 @@
 #include "mechsim/mat_elastic.h"
 #include "mechsim/mat_mohr_coulomb.h"
 #include "common/fsutil.h"
+#include "common/hugepage.h"
 #include "common/status.h"
 
 #include <petscksp.h>
@@ -668,7 +669,7 @@ static int linear_solve(const ms_mpi_part *p, mwork *w, ms_mpi_stats *st)
 
 #define GP_COPY(dst, src, n) memcpy((dst), (src), sizeof(*(dst)) * (size_t)(n))
 #define GP_SWAP(a, b) do { void *t_ = (a); (a) = (b); (b) = t_; } while (0)
-#define WALLOC(ptr, n) do { (ptr) = calloc(((size_t)(n)) > 0 ? ((size_t)(n)) : 1u, sizeof *(ptr)); \
+#define WALLOC(ptr, n) do { (ptr) = cm_hugepage_advise(calloc(((size_t)(n)) > 0 ? ((size_t)(n)) : 1u, sizeof *(ptr)), sizeof *(ptr) * (size_t)(n)); \
     if (!(ptr)) { rc = cm_error_set_at(__FILE__, __LINE__, CM_ERR_NOMEM, "out of memory"); goto done; } } while (0)
 
 /* The trial Gauss point state of the owned zones (every assembly writes all of it). */
