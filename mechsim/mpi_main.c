@@ -216,7 +216,8 @@ static int cmd_run(const char *scene, const char *out, double rtol)
     double mine[PR_N] = {peak_rss_mb(), cpu_total_s(), st.integrate_cpu_s, st.assemble_cpu_s, st.setup_cpu_s,
                          st.ksp_cpu_s};
     double *all = rank == 0 ? malloc(sizeof(double) * PR_N * (size_t)p.size) : NULL;
-    MPI_Gather(mine, PR_N, MPI_DOUBLE, all, PR_N, MPI_DOUBLE, 0, comm);
+    int gathered = MPI_Gather(mine, PR_N, MPI_DOUBLE, all, PR_N, MPI_DOUBLE, 0, comm) == MPI_SUCCESS;
+    if (!gathered) { free(all); all = NULL; }
     int final = rc != CM_OK ? rc : src;
     if (rc != CM_OK) snprintf(msg, sizeof msg, "%s", cm_error_msg());
     int jrc = CM_OK;
@@ -225,7 +226,8 @@ static int cmd_run(const char *scene, const char *out, double rtol)
         jrc = ms_summary_write(p_sum, m, NULL, final, msg, &w, NULL);
         if (jrc == CM_OK)
             jrc = all ? write_mpi_json(p_mpi, &p, m, &si, &st, t1 - t0, t2 - t1, t3 - t2, t3 - t0, all)
-                      : cm_error_set_at(__FILE__, __LINE__, CM_ERR_NOMEM, "out of memory");
+                      : gathered ? cm_error_set_at(__FILE__, __LINE__, CM_ERR_NOMEM, "out of memory")
+                                 : cm_error_set_at(__FILE__, __LINE__, CM_ERR_IO, "cannot gather the ranks' figures (MPI_Gather)");
     }
     free(all);
     jrc = cm_mpi_agree(comm, jrc);
