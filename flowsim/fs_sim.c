@@ -42,6 +42,10 @@
  * (the step sequence differs). HBSIM_NEWTON_FORCING overrides (0: off). Direct solvers
  * ignore it. */
 #define FS_ETA_MAX 1e-4
+/* Accepted steps after a cut during which the step may not grow beyond half the length
+ * that failed (fs_sim_step, accept_step): 8 steps of half the failed length cover 4 times
+ * the length that failed before it is tried again. */
+#define FS_CAP_STEPS 8
 #define INC_P 1e-10  /* relative pressure increment of the numerical Jacobian: well below UPW_PA */
 
 /* The secondaries flux() reads, as one vector: their changes under each PV increment of a
@@ -86,10 +90,14 @@ struct fs_sim {
     int debug;                /* HBSIM_DEBUG=1: print every phase switch */
     double xhm;               /* CH4 mass fraction of hydrate */
     double energy_cap;        /* grains' heat capacity for 10 K, J: the energy balance scale */
+    double bal_floor[NA];     /* the balance scale's floor per equation (balance_scale): the
+                                 per-cell floors of the scaled residual summed over the cells */
     /* the step in progress (fs_sim_step_begin .. accepted) */
     int in_step;
     int step_iters;           /* Newton iterations taken on it so far */
     double dt_req;            /* dt asked for before landing on an output/stop time */
+    double dt_cap;            /* after a cut: the growth ceiling, half the length that failed (0: none) */
+    int cap_left;             /* accepted steps it still holds for (accept_step) */
     double inv_before[NA];    /* inventory at its start */
     double *src_q, *src_h;    /* per source: its rate (kg/s, W) and enthalpy over the step being
                                  solved (time tables, fs_rate_table.h); set by newton() */
@@ -342,9 +350,12 @@ static int sim_create(const fs_model *m, int with_linear, fs_sim **out)
     const double *vol = cm_mesh_volumes(m->mesh);
     for (int c = 0; c < n; c++) {
         const fs_material *mt = s->cr[c].mat;
-        if (!m->cell_fixed || !m->cell_fixed[c])
+        if (!m->cell_fixed || !m->cell_fixed[c]) {
             s->energy_cap += vol[c] * (1 - mt->phi0) * mt->rho_r * mt->c_r * 10.0;
+            for (int k = 0; k < m->neq; k++) if (k != m->eq_e) s->bal_floor[k] += vol[c] * 1.0; /* resid_norm's floor_k */
+        }
     }
+    if (m->eq_e >= 0 && m->eq_e < NA) s->bal_floor[m->eq_e] = s->energy_cap;
     s->debug = getenv("HBSIM_DEBUG") ? atoi(getenv("HBSIM_DEBUG")) : 0;
     /* AMG hierarchy reuse only on 3D-like meshes, more than 2.5 connections a cell (a 2D
      * grid has ~2, a 3D one ~3): on the r-z cases/field-class3-rz.ini building at every
@@ -1085,7 +1096,33 @@ int fs_sim_linearise(fs_sim *s, const double **R, cm_sparse **J)
     return CM_OK;
 }
 
-/* Scaled residual norm and the worst cell; the global balance per equation. */
+/* The balance scale of equation k (kg, J), for an inventory inv_k and a throughput
+ * thr_k: the largest amount the run has held or moved, at least the sum over the cells of
+ * the scaled residual's floors (bal_floor). One scale for what Newton enforces (resid_norm)
+ * and what the summary reports (accept_step): before, Newton divided |sum R| by
+ * sum_c V_c max(|M_c|, floor_k), on field-class1-rz 1.6x the reported scale for methane
+ * (the 1 kg/m3 floor over the water-filled overburden), so a sub-step could pass Newton at
+ * 1e-9 and report 1.27e-9. Energy: its inventory relative to 0 degC can be small, so not the
+ * initial one but the grains' heat capacity for 10 K (energy_cap). */
+static double balance_scale(const fs_sim *s, int k, double inv_k, double thr_k)
+{
+    double sc = fmax(fmax(fabs(inv_k), thr_k), s->bal_floor[k]);
+    if (k != s->m->eq_e) sc = fmax(sc, fabs(s->inv0[k]));
+    return fmax(sc, 1e-300);
+}
+
+/* Scaled residual norm and the worst cell; the balance per equation that Newton enforces
+ * (docs/physics-flow.md 3.3): the larger of the step's own balance error |sum R| (= its
+ * inventory change minus its net inflow) and the run's closure after the step,
+ * |inv_before - inv0 - inflow_cum + sum R| (the same error the summary's balance_cumulative
+ * and production closure report), both over balance_scale. Why the closure: per-step errors
+ * within the tolerance add up over the run's sub-steps, and Newton's last remainder has
+ * one sign while the physics moves one way (field-class1-rz session 8: 28 sub-steps of one
+ * call, each <= 1.27e-9, added to a closure of -1.54e-8); bounding the closure itself makes
+ * the run's closure <= balance_tol_rel by construction, at the cost of another Newton
+ * iteration on the sub-steps that would carry it over. A closure already beyond the
+ * tolerance at the step's start (a state of older binaries) cannot be undone by a step:
+ * then only the step's own error counts. */
 static double resid_norm(const fs_sim *s, int *worst, int *weq, double *bal_rel)
 {
     const double *vol = cm_mesh_volumes(s->m->mesh);
@@ -1103,10 +1140,18 @@ static double resid_norm(const fs_sim *s, int *worst, int *weq, double *bal_rel)
             double r = fabs(s->R[s->neq * c + k]) / sc;
             if (!(r <= mx)) { mx = r; *worst = c; *weq = k; }
             sum[k] += s->R[s->neq * c + k];
-            inv[k] += sc;
+            inv[k] += vol[c] * s->sec[c].acc[k];
         }
     }
-    for (int k = 0; k < NA; k++) bal_rel[k] = k < s->neq ? fabs(sum[k]) / inv[k] : 0;
+    for (int k = 0; k < NA; k++) {
+        bal_rel[k] = 0;
+        if (k >= s->neq) continue;
+        double in_k = inv[k] - s->inv_before[k] - sum[k]; /* the step's net inflow */
+        double sc = balance_scale(s, k, inv[k], s->throughput[k] + fabs(in_k));
+        double e0 = s->inv_before[k] - s->inv0[k] - s->inflow_cum[k]; /* the closure at the step's start */
+        bal_rel[k] = fabs(sum[k]) / sc;
+        if (fabs(e0) <= s->m->balance_tol_rel * sc) bal_rel[k] = fmax(bal_rel[k], fabs(e0 + sum[k]) / sc);
+    }
     return mx;
 }
 
@@ -1193,7 +1238,8 @@ static int newton(fs_sim *s, int limit, int *iters, int *conv, double *norm_out)
     const fs_model *m = s->m;
     int q = s->neq;
     double bal[NA] = {0}, norm = 0, norm_prev = 0, eta = 0;
-    int worst = 0, weq = 0;
+    double hist[4] = {0}; /* the last norms, newest first (the 2-cycle check below) */
+    int worst = 0, weq = 0, cycle = 0;
     *conv = 0;
     source_rates(s);
     if (s->step_iters == 0) {
@@ -1214,6 +1260,21 @@ static int newton(fs_sim *s, int limit, int *iters, int *conv, double *norm_out)
         if ((it > 0 || s->step_iters > 0) && norm <= m->tol_rel && bal_ok) { *iters = s->step_iters; *conv = 1; return CM_OK; }
         if (!isfinite(norm)) break;
         if (s->step_iters >= m->newton_max) break;
+        /* A 2-cycle: the norms of this call's last four iterates repeat with period two
+         * (within 2 %), the two far apart and far from convergence. Seen on
+         * field-class1-rz (day 408, sub-steps of 54-432 ks): Newton alternates between two
+         * iterates (norms 1.0e-3 and 2.1e2, a 3.9 kPa pressure swing of one HL-base cell)
+         * until newton_max, and such a step is then cut. The step fails at once instead:
+         * the same cut, 4-6 Newton iterations sooner. (Halving the updates from there was
+         * tried: the norm then halves an iteration, 2.8e2 -> 35 in 4, and the step still
+         * failed.) */
+        memmove(hist + 1, hist, 3 * sizeof hist[0]);
+        hist[0] = norm;
+        if (it >= 3 && norm > 1e2 * m->tol_rel && fabs(hist[0] - hist[2]) <= 0.02 * hist[0] &&
+            fabs(hist[1] - hist[3]) <= 0.02 * hist[1] && fabs(hist[0] - hist[1]) > 0.5 * fmax(hist[0], hist[1])) {
+            cycle = 1;
+            break;
+        }
         if (it == limit) { *iters = s->step_iters; return CM_OK; }
         double t0 = cm_wall_s();
         int rc = jacobian(s);
@@ -1256,9 +1317,9 @@ static int newton(fs_sim *s, int limit, int *iters, int *conv, double *norm_out)
     }
     *iters = s->step_iters;
     snprintf(s->fail_msg, sizeof s->fail_msg,
-             "Newton did not converge: worst scaled residual %.3g (tolerance %.3g) in cell %d, state %s, "
-             "equation %s; balance errors %.3g %.3g %.3g", norm, m->tol_rel, worst, fs_state_name(s->st[worst]),
-             fs_equation_name(m, weq), bal[0], bal[1], bal[2]);
+             "Newton did not converge%s: worst scaled residual %.3g (tolerance %.3g) in cell %d, state %s, "
+             "equation %s; balance errors %.3g %.3g %.3g", cycle ? " (a 2-cycle)" : "", norm, m->tol_rel, worst,
+             fs_state_name(s->st[worst]), fs_equation_name(m, weq), bal[0], bal[1], bal[2]);
     CM_FAIL(CM_NOT_CONVERGED, "%s", s->fail_msg);
 }
 
@@ -1303,6 +1364,7 @@ static void accept_step(fs_sim *s, int iters)
 {
     const fs_model *m = s->m;
     double dt = s->dt;
+    int landed = s->t + dt >= next_output_time(s) * (1 - 1e-12); /* on an output or the stop time */
     s->t += dt;
     s->dt_last = dt;
     s->k.steps++;
@@ -1312,19 +1374,25 @@ static void accept_step(fs_sim *s, int iters)
     for (int k = 0; k < s->neq; k++) {
         s->inflow_cum[k] += in[k];
         s->throughput[k] += fabs(in[k]);
-        /* relative to the largest amount the run has held or moved: the current
-         * inventory can tend to zero (a component flushed out) while the absolute
-         * error stays at round-off */
-        double scale = fmax(fmax(fabs(inv[k]), fabs(s->inv0[k])), fmax(s->throughput[k], 1e-300));
-        if (k == m->eq_e) /* energy inventory relative to 0 degC can be small: use the heat capacity scale */
-            scale = fmax(fmax(fabs(inv[k]), s->energy_cap), s->throughput[k]);
+        /* relative to the largest amount the run has held or moved (balance_scale, the
+         * scale Newton enforced): the current inventory can tend to zero (a component
+         * flushed out) while the absolute error stays at round-off */
+        double scale = balance_scale(s, k, inv[k], s->throughput[k]);
         double e_step = fabs(inv[k] - s->inv_before[k] - in[k]) / scale;
         if (e_step > s->k.balance_step_worst[k]) s->k.balance_step_worst[k] = e_step;
         s->k.balance_cum[k] = fabs(inv[k] - s->inv0[k] - s->inflow_cum[k]) / scale;
     }
-    /* grow after easy steps; never beyond dt_max */
+    /* grow after easy steps; never beyond dt_max, nor, for FS_CAP_STEPS steps after a cut,
+     * beyond half the length that failed (fs_sim_step) */
     double ndt = s->dt_req;
     if (iters <= m->iter_grow && dt >= s->dt_req * (1 - 1e-9)) ndt = s->dt_req * m->dt_grow;
+    if (s->cap_left > 0) {
+        ndt = fmin(ndt, fmax(s->dt_cap, s->dt_req));
+        s->cap_left--;
+    }
+    /* a step that lands on an output or the stop time ends the ceiling: a run restarted
+     * there (its restart file has no ceiling) steps as the uninterrupted run does */
+    if (landed) s->cap_left = 0;
     s->dt = fmin(ndt, m->dt_max_s);
     s->in_step = 0;
 }
@@ -1370,6 +1438,13 @@ int fs_sim_step(fs_sim *s)
         if (rr) { s->in_step = 0; return rr; }
         s->k.cuts++;
         cuts++;
+        /* Regrowth ceiling. Without it the length grew back to the one that had just failed
+         * within two steps (dt_grow 2 after a cut of 0.25) and failed again: field-class1-rz
+         * at day 408 (tools/replay-step.sh, one cold flow call of 432 ks): 9 cuts, 8 of them
+         * at the same 54 ks, where Newton settles into a 2-cycle (cells 981/1101 at the HL
+         * base), 90 of the call's 142 Newton iterations spent on the failures. */
+        s->dt_cap = 0.5 * dt;
+        s->cap_left = FS_CAP_STEPS;
         s->dt_req = dt * m->dt_cut;
         s->dt = s->dt_req;
         s->dt = step_length(s);
