@@ -444,12 +444,7 @@ static int cmd_step(fs_model *m, const step_args *a, serve_cache *sc, cm_fault *
         if (!rc) rc = fs_sim_init(s);
         if (!rc && a->state) rc = fs_restart_read(a->state, s);
     }
-    /* the first sub-step: --dt (the coupling step), but not beyond the length the start
-     * state's own stepping reached (its dt, the last sub-step's next length: fs_sim.h).
-     * Starting every cold call at --dt failed first: field-class1-rz, day 408, a 432 ks
-     * call whose sub-steps were 27-54 ks spent 20 of its 142 Newton iterations on 432 and
-     * 108 ks attempts (tools/replay-step.sh). */
-    if (!rc && a->dt_s > 0) fs_sim_set_time(s, fs_sim_time(s), fmin(a->dt_s, a->state ? fs_sim_dt(s) : a->dt_s));
+    if (!rc && a->dt_s > 0) fs_sim_set_time(s, fs_sim_time(s), a->dt_s);
     /* the call's production account (fs_production.h), from the state it starts from and
      * before the import, so that a coupled run's per-call figures add up over its steps:
      * each call's start is the state the previous accepted call ended with */
