@@ -273,6 +273,55 @@ TEST(fs_deposit_production_accounts_close)
     CHECK_REL(t_json_num(sum, "wells.W.methane_produced_cum_kg"), vp, 1e-12);
 }
 
+TEST(fs_deposit_inventory_closes_within_the_balance_tolerance)
+{
+    /* The conservation law the balance tolerance stands for: over a whole run, the change of
+     * each inventory minus its net inflow (production, boundaries) stays within the scene's
+     * balance_tol_rel of the inventory scale, however many sub-steps it takes; and so does
+     * every step's own balance. The producing layer of fs_deposit_production_accounts_close,
+     * 60 days in steps of at most 1 day (73 steps), at two tolerances. Newton enforced the
+     * tolerance only per step before, on a larger scale than the one reported, and the
+     * steps' errors, one sign while the layer depletes, added up: methane closure -2.26e-9
+     * with balance_tol_rel = 1e-9 (worst step 1.15e-9), water 1.64e-10 with 1e-10 (session-8
+     * binaries). Both closures relative to the initial inventory, which here is the balance
+     * scale (the production account, fs_production.h, and flowsim's balance_cumulative_rel,
+     * fs_sim.c balance_scale). */
+    static const char *const tols[] = {"1e-9", "1e-10"};
+    for (int i = 0; i < 2; i++) {
+        char text[8192], extra[1024], dir[1024], sum[1100], tag[32];
+        snprintf(extra, sizeof extra,
+                 "[boundary TOP]\nface = zmax\nstate = initial\n\n[boundary BOTTOM]\nface = zmin\nstate = initial\n\n"
+                 "[well W]\nz_top_m = 50\nz_bottom_m = 30\ncontrol = bhp\nbhp_pa = 3e6\n\n"
+                 "[solver]\nbalance_tol_rel = %s\n", tols[i]);
+        deposit_scene(text, sizeof text, 8, "60", "300 320", extra);
+        char *dm = strstr(text, "dt_max_s = 864000");
+        CHECK(dm != NULL);
+        if (dm) memcpy(dm, "dt_max_s =  86400", 17); /* 1 day, the same length of text */
+        snprintf(tag, sizeof tag, "closure_%d", i);
+        run_dir(tag, text, dir, sizeof dir);
+        snprintf(sum, sizeof sum, "%s/summary.json", dir);
+        double tol = atof(tols[i]);
+        double cm = t_json_num(sum, "production.methane_inventory_kg.closure_rel");
+        double cw = t_json_num(sum, "production.water_inventory_kg.closure_rel");
+        t_info("balance_tol_rel %s, %g steps: closure methane %.3g, water %.3g; cumulative balance %.3g %.3g %.3g; "
+               "worst step %.3g %.3g %.3g", tols[i], t_json_num(sum, "counts.steps"), cm, cw,
+               t_json_num(sum, "balance_cumulative_rel.water"), t_json_num(sum, "balance_cumulative_rel.methane"),
+               t_json_num(sum, "balance_cumulative_rel.energy"), t_json_num(sum, "balance_rel.water"),
+               t_json_num(sum, "balance_rel.methane"), t_json_num(sum, "balance_rel.energy"));
+        CHECK(t_json_num(sum, "production.methane_produced_cum_kg") > 0);
+        CHECK_ABS(cm, 0, tol);
+        CHECK_ABS(cw, 0, tol);
+        static const char *const eq[] = {"water", "methane", "energy"};
+        for (int k = 0; k < 3; k++) {
+            char key[64];
+            snprintf(key, sizeof key, "balance_cumulative_rel.%s", eq[k]);
+            CHECK_ABS(t_json_num(sum, key), 0, tol);
+            snprintf(key, sizeof key, "balance_rel.%s", eq[k]);
+            CHECK_ABS(t_json_num(sum, key), 0, tol);
+        }
+    }
+}
+
 TEST(fs_deposit_well_thiem_steady_rate)
 {
     /* Confined aquifer ring 0.1-100 m, 10 m thick, single-phase water, isothermal 20 degC,
