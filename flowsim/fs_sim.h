@@ -11,9 +11,14 @@
  * conduction plus advection. Dirichlet boundary faces are ghost cells at the face.
  * Newton (docs/physics-flow.md 3.3): forward-difference Jacobian with increments
  * 1e-8 max(|x|, scale) in the direction that keeps the phase state, state frozen while
- * perturbing; convergence when every |R_n^k| <= tol_rel V_n max(|M_n^k|, floor_k) and the
- * global balance |sum_n R_n^k| <= balance_tol_rel * inventory^k (the discrete balance is
- * then closed to that tolerance every step, which the summary reports).
+ * perturbing; convergence when every |R_n^k| <= tol_rel V_n max(|M_n^k|, floor_k), the
+ * global balance |sum_n R_n^k| <= balance_tol_rel * scale^k and the run's closure after the
+ * step, |inventory change since the start - cumulative net inflow|, too (scale^k: the
+ * largest inventory, initial inventory or throughput, at least the cells' summed floors;
+ * the scale the summary reports both with: docs/physics-flow.md 3.3). The run's inventory
+ * error then stays within balance_tol_rel however many steps it takes. Time steps grow
+ * after easy steps and are cut on failure; after a cut they stay below half the failed
+ * length for a few steps (docs/physics-flow.md 3.4).
  */
 #ifndef FS_SIM_H
 #define FS_SIM_H
