@@ -98,7 +98,6 @@ struct fs_sim {
     double dt_req;            /* dt asked for before landing on an output/stop time */
     double dt_cap;            /* after a cut: the growth ceiling, half the length that failed (0: none) */
     int cap_left;             /* accepted steps it still holds for (accept_step) */
-    int step_mech;            /* the step in progress applied a mechanics update at its begin */
     double inv_before[NA];    /* inventory at its start */
     double *src_q, *src_h;    /* per source: its rate (kg/s, W) and enthalpy over the step being
                                  solved (time tables, fs_rate_table.h); set by newton() */
@@ -1349,7 +1348,6 @@ int fs_sim_step_begin(fs_sim *s)
     for (int c = 0; c < s->n; c++)
         for (int k = 0; k < q; k++) s->acc_old[NA * c + k] = s->sec[c].acc[k];
     fs_sim_inventory(s, s->inv_before);
-    s->step_mech = s->mech_pending;
     if (s->mech_pending) { /* after the old-time snapshot: see fs_sim_queue_mech */
         apply_mech(s);
         CM_TRY(fs_sim_refresh(s));
@@ -1412,24 +1410,6 @@ int fs_sim_iterate(fs_sim *s, int n_iter, int *converged, double *norm)
 }
 
 void fs_sim_step_continue(fs_sim *s, int iters_done) { s->step_iters = iters_done; }
-
-int fs_sim_step_abandon(fs_sim *s, double dt_next)
-{
-    if (!s->in_step || s->step_mech)
-        CM_FAIL(CM_ERR_INTERNAL, "fs_sim_step_abandon: no step begun, or its begin applied a mechanics update");
-    memcpy(s->x, s->x_old, sizeof(double) * (size_t)s->n * NV);
-    memcpy(s->st, s->st_old, sizeof(int) * (size_t)s->n);
-    s->in_step = 0;
-    CM_TRY(fs_sim_refresh(s));
-    s->k.cuts++;
-    if (dt_next > 0) s->dt = dt_next;
-    else { /* as fs_sim_step's cut */
-        s->dt_cap = 0.5 * s->dt;
-        s->cap_left = FS_CAP_STEPS;
-        s->dt = s->dt * s->m->dt_cut;
-    }
-    return CM_OK;
-}
 
 int fs_sim_step(fs_sim *s)
 {

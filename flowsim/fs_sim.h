@@ -76,13 +76,6 @@ int fs_sim_step_begin(fs_sim *s);
 int *fs_sim_flips(fs_sim *s);
 int fs_sim_iterate(fs_sim *s, int n_iter, int *converged, double *norm);
 void fs_sim_step_continue(fs_sim *s, int iters_done);
-/* Give up the step in progress (begun, not converged): the state at its start back, no step
- * taken, counted as a cut; the next step's length is dt_next, or (dt_next <= 0) the given-up
- * length times dt_cut with the regrowth ceiling a cut sets (docs/physics-flow.md 3.4). A step
- * whose begin applied a queued mechanics update cannot be given up so (its start snapshot is
- * the state before that update): CM_ERR_INTERNAL, the simulation unchanged. flowsim serve's
- * warm start continues a call with fs_sim_step from the sub-step it could not repeat. */
-int fs_sim_step_abandon(fs_sim *s, double dt_next);
 
 
 double fs_sim_time(const fs_sim *s);

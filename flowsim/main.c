@@ -217,16 +217,8 @@ static int warm_matches(const warm_plan *w, fs_sim *s, const step_args *a)
 }
 
 /* The plan's sub-steps, each from its recorded end state; *ok = 0 (CM_OK) when one did not
- * converge or land as before (the caller redoes the call cold), *ok = 2 when that sub-step
- * was given up and the state is the end of the sub-steps before it (the caller goes on
- * from there as a cold call steps: fs_sim_step, the failed length cut). Why go on: a
- * warm sub-step that fails late made the whole call cold again, all its sub-steps
- * re-found from --dt with their cuts (field-class1-rz, day 408: a cold call 17 sub-steps
- * and 82 Newton iterations, a warm one 33 sub-steps and ~50). The sub-steps kept are
- * solutions of the same equations to the same tolerances; the first sub-step, whose begin
- * applies the mechanics import, is not given up so (fs_sim_step_abandon) and a failure
- * there still redoes the call cold. Accepted sub-steps are recorded in np and counted in
- * prod. */
+ * converge or land as before (the caller redoes the call cold). Accepted sub-steps are
+ * recorded in np and counted in prod. */
 static int warm_steps(fs_sim *s, const warm_plan *w, fs_production *prod, warm_plan *np, int *ok)
 {
     int n = fs_sim_n_cells(s);
@@ -235,24 +227,14 @@ static int warm_steps(fs_sim *s, const warm_plan *w, fs_production *prod, warm_p
         fs_sim_set_time(s, fs_sim_time(s), w->dt[i]);
         int rc = fs_sim_step_begin(s);
         if (rc) { cm_error_clear(); return CM_OK; }
-        if (fabs(fs_sim_dt(s) - w->dt[i]) > 1e-12 * w->dt[i]) {
-            cm_error_clear();
-            if (fs_sim_step_abandon(s, w->dt[i]) == CM_OK) *ok = 2;
-            else cm_error_clear();
-            return CM_OK;
-        }
+        if (fabs(fs_sim_dt(s) - w->dt[i]) > 1e-12 * w->dt[i]) { cm_error_clear(); return CM_OK; }
         memcpy(fs_sim_pv(s), w->pv + (size_t)i * n * FS_NEQ_MAX, sizeof(double) * (size_t)n * FS_NEQ_MAX);
         memcpy(fs_sim_states(s), w->st + (size_t)i * n, sizeof(int) * (size_t)n);
         int conv = 0;
         double norm = 0;
         rc = fs_sim_refresh(s);
         if (!rc) rc = fs_sim_iterate(s, 1 << 30, &conv, &norm);
-        if (rc || !conv) { /* not converged, or a bad state: go on cold from here, or redo cold */
-            cm_error_clear();
-            if (fs_sim_step_abandon(s, 0) == CM_OK) *ok = 2;
-            else cm_error_clear();
-            return CM_OK;
-        }
+        if (rc || !conv) { cm_error_clear(); return CM_OK; } /* not converged, or a bad state: cold */
         if (prod) fs_production_step(prod, s);
         warm_record(np, s);
     }
@@ -275,7 +257,7 @@ typedef struct {
     long hits, misses, made, reused, saves;
     int warm_on;        /* unless HBSIM_FLOW_WARM = "0" */
     warm_plan plan;     /* the last call's sub-steps (warm start of the next iteration) */
-    long warm_calls, warm_fallbacks, warm_partial;
+    long warm_calls, warm_fallbacks;
 } serve_cache;
 
 static void snap_free(fs_snap *sn) { free(sn->pv); free(sn->st); free(sn->cr); memset(sn, 0, sizeof *sn); }
@@ -515,7 +497,6 @@ static int cmd_step(fs_model *m, const step_args *a, serve_cache *sc, cm_fault *
             int ok = 0;
             sc->warm_calls++;
             rc = warm_steps(s, &sc->plan, prod, &np, &ok);
-            if (!rc && ok == 2) sc->warm_partial++;
             if (!rc && !ok) {
                 /* cold from the start state: a fresh simulation, account and import; the
                  * warm attempt's Newton work stays in the counters */
@@ -766,8 +747,8 @@ static int cmd_serve(fs_model *m, cm_fault *fault)
     free(frame);
     fprintf(stderr, "flowsim serve: start states from memory %ld times, read %ld times; %ld simulations made, reused %ld times; %ld deferred saves\n",
             sc.hits, sc.misses, sc.made, sc.reused, sc.saves);
-    fprintf(stderr, "flowsim serve: warm start %s: %ld calls warm, %ld of them redone cold, %ld gone on cold from a sub-step\n",
-            sc.warm_on ? "on" : "off", sc.warm_calls, sc.warm_fallbacks, sc.warm_partial);
+    fprintf(stderr, "flowsim serve: warm start %s: %ld calls warm, %ld of them redone cold\n", sc.warm_on ? "on" : "off",
+            sc.warm_calls, sc.warm_fallbacks);
     warm_free(&sc.plan);
     for (int i = 0; i < 2; i++) entry_free(&sc, &sc.e[i]);
     fs_sim_free(sc.init);
