@@ -32,7 +32,14 @@ void cm_hugepage_reexec(char **argv)
     int n = had && old[0] ? snprintf(val, sizeof val, "%s:glibc.malloc.hugetlb=1", old)
                           : snprintf(val, sizeof val, "glibc.malloc.hugetlb=1");
     if (n <= 0 || (size_t)n >= sizeof val || setenv("GLIBC_TUNABLES", val, 1) != 0) return;
-    execv("/proc/self/exe", argv);
+    /* the program's own path, not /proc/self/exe: the kernel names a process after the file
+     * it executes, so an exec of /proc/self/exe would show as "exe" in ps, top and perf */
+    char self[4096];
+    ssize_t len = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (len > 0 && (size_t)len < sizeof self - 1) {
+        self[len] = '\0';
+        execv(self, argv);
+    }
     /* the exec failed: this process goes on as it was */
     if (had) setenv("GLIBC_TUNABLES", old, 1);
     else unsetenv("GLIBC_TUNABLES");
