@@ -34,6 +34,7 @@
 #include "fs_restart.h"
 #include "fs_sim.h"
 #include "common/fsutil.h"
+#include "common/hugepage.h"
 #include "common/json.h"
 #include "common/scene.h"
 #include "common/status.h"
@@ -765,6 +766,10 @@ int main(int argc, char **argv)
     if (argc < 2) { usage(stderr); return 2; }
     if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) { usage(stdout); return 0; }
     if (!strcmp(argv[1], "--version")) { char v[256]; puts(cm_version_string("flowsim", v, sizeof v)); return 0; }
+    /* the long-lived commands on huge pages (common/hugepage.h): bench-3d-30's Newton loop
+     * 0.104-0.106 -> 0.097-0.101 s an iteration, user CPU 1.55-1.59 -> 1.33-1.38 s (four
+     * pairs side by side, load ~1.7); not step, a coupling call of its own process */
+    if (!strcmp(argv[1], "run") || !strcmp(argv[1], "serve")) cm_hugepage_reexec(argv);
     const char *cmd = argv[1], *scene = NULL, *outdir = NULL, *restart = NULL;
     int quiet = 0;
     step_args sa;
