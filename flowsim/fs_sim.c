@@ -1,5 +1,6 @@
 /* fs_sim.c - residual, Jacobian, Newton and time stepping (see fs_sim.h). */
 #include "fs_sim.h"
+#include "fs_sim_parts.h"
 #include "fs_props.h"
 #include "fs_initial.h"
 #include "fs_well.h"
@@ -43,9 +44,9 @@
  * ignore it. */
 #define FS_ETA_MAX 1e-4
 /* Accepted steps after a cut during which the step may not grow beyond half the length
- * that failed (fs_sim_step, accept_step): 8 steps of half the failed length cover 4 times
- * the length that failed before it is tried again. */
-#define FS_CAP_STEPS 8
+ * that failed (fs_sim_step, accept_step): FS_CAP_STEPS (fs_sim_parts.h, shared with the MPI
+ * flavour) = 8 steps of half the failed length cover 4 times the length that failed before
+ * it is tried again. */
 #define INC_P 1e-10  /* relative pressure increment of the numerical Jacobian: well below UPW_PA */
 
 /* The secondaries flux() reads, as one vector: their changes under each PV increment of a
@@ -1591,6 +1592,13 @@ void fs_sim_part_boundary_inflow(const fs_sim *s, int c0, int c1, double in[FS_N
             bnd_flux(s, b, f, &s->sec[c], F);
             for (int k = 0; k < s->neq; k++) in[k] -= F[k];
         }
+}
+
+double fs_sim_part_next_output(const fs_sim *s) { return next_output_time(s); }
+
+double fs_sim_part_balance_scale(const fs_sim *s, int k, double inv_k, double thr_k)
+{
+    return balance_scale(s, k, inv_k, thr_k);
 }
 
 void fs_sim_part_source_inflow(const fs_sim *s, int c0, int c1, double in[FS_NEQ_MAX])

@@ -35,10 +35,12 @@ struct fs_mpi_sim {
     double *x_old, *acc_old;    /* owned PVs and accumulations at the step's start */
     int *st_old;
     double *blk;                /* Jacobian blocks of one column cell: (1 + degree) q * q */
-    double energy_cap;          /* fs_sim.c's energy balance scale */
     double inflow_cum[NA], throughput[NA];
+    double inv_before[NA];      /* the inventory at the step's start (resid_norm's closure) */
     double dt_last;
     int step_iters;
+    double dt_cap;              /* fs_sim.c's regrowth ceiling after a cut (0: none) */
+    int cap_left;               /* accepted steps it still holds for */
     double rtol_fixed;
     int n_rate;                 /* rate-controlled wells (their mobility sums are global) */
     double *msum_mine;          /* per well: this rank's share of the mobility sum */
@@ -169,12 +171,6 @@ int fs_mpi_sim_create(fs_sim *s, fs_mpi_part *p, const fs_mpi_opts *o, fs_mpi_si
         int a = cn[e].c1, b = cn[e].c2;
         if ((a >= p->c0 && a < p->c1) || (b >= p->c0 && b < p->c1)) w->lconn[w->n_lconn++] = e;
     }
-    /* fs_sim.c's energy balance scale: the grains' heat capacity for 10 K */
-    const double *vol = cm_mesh_volumes(m->mesh);
-    for (int c = 0; c < m->n_cells; c++) {
-        const fs_material *mt = &m->mat[m->cell_mat[c]];
-        w->energy_cap += vol[c] * (1 - mt->phi0) * mt->rho_r * mt->c_r * 10.0;
-    }
     double inv0[NA];
     fs_sim_get_cum(s, inv0, w->inflow_cum);
     rc = create_petsc(w);
@@ -290,11 +286,23 @@ static double resid_norm(const fs_mpi_sim *w, int *worst, int *weq, double *bal_
             double r = fabs(R) / sc;
             if (!(r <= mx)) { mx = r; wc = c; wk = k; }
             sums[k] += R;
-            sums[NA + k] += sc;
+            sums[NA + k] += vol[c] * sec[c].acc[k];
         }
     }
     MPI_Allreduce(sums, tot, 2 * NA, MPI_DOUBLE, MPI_SUM, p->comm);
-    for (int k = 0; k < NA; k++) bal_rel[k] = k < w->q ? fabs(tot[k]) / tot[NA + k] : 0;
+    /* fs_sim.c resid_norm: the step's own balance and the run's closure after it, over the
+     * serial solver's one balance scale (docs/physics-flow.md 3.3) */
+    double inv0[NA], cum_dummy[NA];
+    fs_sim_get_cum(w->s, inv0, cum_dummy);
+    for (int k = 0; k < NA; k++) {
+        bal_rel[k] = 0;
+        if (k >= w->q) continue;
+        double in_k = tot[NA + k] - w->inv_before[k] - tot[k];
+        double bsc = fs_sim_part_balance_scale(w->s, k, tot[NA + k], w->throughput[k] + fabs(in_k));
+        double e0 = w->inv_before[k] - inv0[k] - w->inflow_cum[k];
+        bal_rel[k] = fabs(tot[k]) / bsc;
+        if (fabs(e0) <= m->balance_tol_rel * bsc) bal_rel[k] = fmax(bal_rel[k], fabs(e0 + tot[k]) / bsc);
+    }
     /* a NaN anywhere is the worst: reduce a finite key (+inf for NaN) with its location */
     struct { double v; int r; } in = {isnan(mx) ? HUGE_VAL : mx, p->rank}, outv;
     MPI_Allreduce(&in, &outv, 1, MPI_DOUBLE_INT, MPI_MAXLOC, p->comm);
@@ -476,7 +484,8 @@ static int newton(fs_mpi_sim *w, int *conv)
     fs_sim *s = w->s;
     int q = w->q;
     double bal[NA] = {0}, norm = 0, norm_prev = 0, eta = 0;
-    int worst = 0, weq = 0;
+    double hist[4] = {0}; /* the last norms, newest first: fs_sim.c's 2-cycle check */
+    int worst = 0, weq = 0, cycle = 0;
     *conv = 0;
     fs_sim_part_source_rates(s);   /* as fs_sim.c newton: the table sources' means over this dt */
     if (w->step_iters == 0) memset(fs_sim_flips(s) + p->c0, 0, sizeof(int) * (size_t)w->nl);
@@ -490,6 +499,15 @@ static int newton(fs_mpi_sim *w, int *conv)
         if ((it > 0 || w->step_iters > 0) && norm <= m->tol_rel && bal_ok) { *conv = 1; return CM_OK; }
         if (!isfinite(norm)) break;
         if (w->step_iters >= m->newton_max) break;
+        /* fs_sim.c newton: a 2-cycle fails the step at once (the norm is global, so every
+         * rank decides alike) */
+        memmove(hist + 1, hist, 3 * sizeof hist[0]);
+        hist[0] = norm;
+        if (it >= 3 && norm > 1e2 * m->tol_rel && fabs(hist[0] - hist[2]) <= 0.02 * hist[0] &&
+            fabs(hist[1] - hist[3]) <= 0.02 * hist[1] && fabs(hist[0] - hist[1]) > 0.5 * fmax(hist[0], hist[1])) {
+            cycle = 1;
+            break;
+        }
         fs_counters k = *fs_sim_counters(s);
         double t0 = cm_wall_s();
         int rc = cm_mpi_agree(p->comm, jacobian(w));
@@ -530,8 +548,9 @@ static int newton(fs_mpi_sim *w, int *conv)
         if (rc) return rc;
     }
     snprintf(w->fail_msg, sizeof w->fail_msg,
-             "Newton did not converge: worst scaled residual %.3g (tolerance %.3g) in cell %d, equation %s; "
-             "balance errors %.3g %.3g %.3g", norm, m->tol_rel, worst, fs_equation_name(m, weq), bal[0], bal[1], bal[2]);
+             "Newton did not converge%s: worst scaled residual %.3g (tolerance %.3g) in cell %d, equation %s; "
+             "balance errors %.3g %.3g %.3g", cycle ? " (a 2-cycle)" : "", norm, m->tol_rel, worst,
+             fs_equation_name(m, weq), bal[0], bal[1], bal[2]);
     CM_FAIL(CM_NOT_CONVERGED, "%s", w->fail_msg);
 }
 
@@ -577,16 +596,23 @@ static void accept(fs_mpi_sim *w, const double *inv_before, double dt_req)
     for (int e = 0; e < w->q; e++) {
         w->inflow_cum[e] += in[e];
         w->throughput[e] += fabs(in[e]);
-        double scale = fmax(fmax(fabs(inv[e]), fabs(inv0[e])), fmax(w->throughput[e], 1e-300));
-        if (e == m->eq_e) scale = fmax(fmax(fabs(inv[e]), w->energy_cap), w->throughput[e]);
+        double scale = fs_sim_part_balance_scale(s, e, inv[e], w->throughput[e]);
         double e_step = fabs(inv[e] - inv_before[e] - in[e]) / scale;
         if (e_step > k.balance_step_worst[e]) k.balance_step_worst[e] = e_step;
         k.balance_cum[e] = fabs(inv[e] - inv0[e] - w->inflow_cum[e]) / scale;
     }
     fs_sim_set_counters(s, &k);
     fs_sim_set_cum(s, inv0, w->inflow_cum);
+    /* fs_sim.c accept_step: grow after easy steps, within the regrowth ceiling after a cut;
+     * a step that lands on an output or the stop time ends the ceiling */
+    int landed = fs_sim_time(s) + dt >= fs_sim_part_next_output(s) * (1 - 1e-12);
     double ndt = dt_req;
     if (w->step_iters <= m->iter_grow && dt >= dt_req * (1 - 1e-9)) ndt = dt_req * m->dt_grow;
+    if (w->cap_left > 0) {
+        ndt = fmin(ndt, fmax(w->dt_cap, dt_req));
+        w->cap_left--;
+    }
+    if (landed) w->cap_left = 0;
     w->dt_last = dt;
     fs_sim_set_time(s, fs_sim_time(s) + dt, fmin(ndt, m->dt_max_s));
 }
@@ -599,6 +625,7 @@ int fs_mpi_sim_step(fs_mpi_sim *w)
     double tw = cm_wall_s(), t = fs_sim_time(s), dt_req = fs_sim_dt(s), inv_before[NA];
     CM_TRY(begin(w));
     fs_mpi_sim_inventory(w, inv_before);
+    memcpy(w->inv_before, inv_before, sizeof inv_before);
     int cuts = 0;
     for (;;) {
         int conv = 0;
@@ -614,6 +641,7 @@ int fs_mpi_sim_step(fs_mpi_sim *w)
         if (rc < 0 && rc != CM_ERR_NUMERIC) { fs_sim_set_time(s, t, dt_req); return rc; }
         char why[1024];
         snprintf(why, sizeof why, "%s", cm_error_msg());
+        if (p->rank == 0 && getenv("HBSIM_DEBUG")) fprintf(stderr, "    cut at t=%.6g dt=%.3g: %s\n", t, dt, why); /* as fs_sim.c */
         /* restore the owned cells and their ghosts, cut */
         memcpy(fs_sim_pv(s) + NV * (size_t)p->c0, w->x_old, sizeof(double) * NV * (size_t)w->nl);
         memcpy(fs_sim_states(s) + p->c0, w->st_old, sizeof(int) * (size_t)w->nl);
@@ -630,6 +658,8 @@ int fs_mpi_sim_step(fs_mpi_sim *w)
         k.cuts++;
         fs_sim_set_counters(s, &k);
         cuts++;
+        w->dt_cap = 0.5 * dt; /* fs_sim.c fs_sim_step: the regrowth ceiling */
+        w->cap_left = FS_CAP_STEPS;
         dt_req = dt * m->dt_cut;
         fs_sim_set_time(s, t, dt_req);
         if (cuts > m->max_cuts || dt_req < m->dt_min_s) {

@@ -113,8 +113,12 @@ static void run_compare(const char *mpx, const char *name, const char *scene, in
         snprintf(key, sizeof key, "balance_rel.%s", eqs[k]);
         bal_ser[k] = t_json_num(sum, key);
     }
+    /* the parallel solves to 1e-11: 6 orders below Newton's tol_rel, so the runs differ from
+     * the serial direct solves by round-off only; at 1e-12 GMRES broke down (PETSc's
+     * DIVERGED_BREAKDOWN after 270 iterations, line1d at t = 43200 s on 2 ranks), and the
+     * extra cut took that run down another step sequence */
     for (int ranks = 1; ranks <= max_ranks; ranks++) {
-        ec = t_run(out, sizeof out, "%s -n %d %s/flowsim run %s --out %s/%s-np%d --rtol 1e-12 --quiet", mpx, ranks,
+        ec = t_run(out, sizeof out, "%s -n %d %s/flowsim run %s --out %s/%s-np%d --rtol 1e-11 --quiet", mpx, ranks,
                    mpi_bin(), path, d, name, ranks);
         CHECK_MSG(ec == 0, "%s, %d ranks: exit %d:\n%s", name, ranks, ec, out);
         snprintf(res, sizeof res, "%s/%s-np%d/results.h5", d, name, ranks);
