@@ -1,6 +1,5 @@
 /* fs_sim.c - residual, Jacobian, Newton and time stepping (see fs_sim.h). */
 #include "fs_sim.h"
-#include "fs_sim_parts.h"
 #include "fs_props.h"
 #include "fs_initial.h"
 #include "fs_well.h"
@@ -44,7 +43,7 @@
  * ignore it. */
 #define FS_ETA_MAX 1e-4
 /* Accepted steps after a cut during which the step may not grow beyond half the length
- * that failed (fs_sim_step, accept_step): FS_CAP_STEPS (fs_sim_parts.h, shared with the MPI
+ * that failed (fs_sim_step, accept_step): FS_CAP_STEPS (fs_sim.h, shared with the MPI
  * flavour) = 8 steps of half the failed length cover 4 times the length that failed before
  * it is tried again. */
 #define INC_P 1e-10  /* relative pressure increment of the numerical Jacobian: well below UPW_PA */

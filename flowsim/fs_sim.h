@@ -28,6 +28,10 @@
 
 typedef struct fs_sim fs_sim;
 
+/* The regrowth ceiling's length: accepted steps after a cut during which a step stays below
+ * half the length that failed (docs/physics-flow.md 3.4; the MPI flavour's steps too). */
+#define FS_CAP_STEPS 8
+
 typedef struct {
     long steps, newton, cuts, switches, oscillation_locks;
     double wall_newton_s, wall_linear_s, wall_jacobian_s;

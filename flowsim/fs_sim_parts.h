@@ -46,10 +46,9 @@ void fs_sim_part_boundary_inflow(const fs_sim *s, int c0, int c1, double in[FS_N
 void fs_sim_part_source_inflow(const fs_sim *s, int c0, int c1, double in[FS_NEQ_MAX]);
 /* The step control and balance the MPI flavour repeats (flowsim/mpi_sim.c), so that its
  * steps are the serial solver's: the regrowth ceiling's length in accepted steps after a cut
- * (fs_sim.c accept_step), the next output or stop time a step lands on, and equation k's
+ * (FS_CAP_STEPS, fs_sim.h; fs_sim.c accept_step), the next output or stop time a step lands on, and equation k's
  * balance scale for an inventory inv_k and a throughput thr_k (fs_sim.c balance_scale,
  * docs/physics-flow.md 3.3). */
-#define FS_CAP_STEPS 8
 double fs_sim_part_next_output(const fs_sim *s);
 double fs_sim_part_balance_scale(const fs_sim *s, int k, double inv_k, double thr_k);
 
