@@ -161,10 +161,11 @@ int ex_schema_check_values(const char *file, const char *where, const ex_field_d
 
 /* flowsim/fs_restart.c: pv (n x FS_NEQ_MAX), state (n), balance (2 x FS_NEQ_MAX), cellref
  * (n x 9), counters (5), balance_worst (2 FS_NEQ_MAX); flips (n) in Newton iterates. Older
- * files lack counters and balance_worst. Phase states 0..10 (flowsim/fs_state.h). */
+ * files lack counters and balance_worst. Phase states 0..11: T+H's eleven and GSH, appended
+ * (flowsim/fs_state.h; the exchange field phase_state's range above). */
 static const ex_state_dset state_dsets[] = {
     {"pv", 0, 1, -1, -1, -HUGE_VAL, HUGE_VAL},
-    {"state", 1, 1, -1, 0, 0, 10},
+    {"state", 1, 1, -1, 0, 0, 11},
     {"balance", 0, 1, 2, -1, -HUGE_VAL, HUGE_VAL},
     {"cellref", 0, 1, -1, 9, -HUGE_VAL, HUGE_VAL},
     {"counters", 1, 0, 5, 0, 0, 9.2e18},

@@ -153,23 +153,28 @@ TEST(ex_schema_flowsim_run_directory_passes_check)
     CHECK_INT(t_run(out, sizeof out, "%s/exchange ls %s", t_bin(), rs), 0);
     CHECK_HAS(out, "kind         flow_state");
     CHECK_HAS(out, "scene        verify-theis");
-    /* The state file's datasets are checked too: a phase state out of 0..10 is refused. */
+    /* The state file's datasets are checked too: a phase state out of 0..11 is refused, and
+     * 11 (GSH, flowsim/fs_state.h's appended state, which a field run's final state holds)
+     * is accepted. */
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-    hid_t f = H5Fopen(rs, H5F_ACC_RDWR, H5P_DEFAULT);
-    hid_t d = H5Dopen2(f, "/state", H5P_DEFAULT);
-    hid_t s = H5Dget_space(d);
-    hsize_t one = 1, at = 0;
-    H5Sselect_elements(s, H5S_SELECT_SET, 1, &at);
-    hid_t ms = H5Screate_simple(1, &one, NULL);
-    int bad = 11;
-    CHECK(H5Dwrite(d, H5T_NATIVE_INT, ms, s, H5P_DEFAULT, &bad) >= 0);
-    H5Sclose(ms);
-    H5Sclose(s);
-    H5Dclose(d);
-    CHECK(H5Fclose(f) >= 0);
-    CHECK_INT(t_run(out, sizeof out, "%s/exchange check %s", t_bin(), rs), 1);
-    CHECK_HAS(out, "restart.h5");
-    CHECK_HAS(out, "/state = 11");
+    for (int bad = 11; bad <= 12; bad++) {
+        hid_t f = H5Fopen(rs, H5F_ACC_RDWR, H5P_DEFAULT);
+        hid_t d = H5Dopen2(f, "/state", H5P_DEFAULT);
+        hid_t s = H5Dget_space(d);
+        hsize_t one = 1, at = 0;
+        H5Sselect_elements(s, H5S_SELECT_SET, 1, &at);
+        hid_t ms = H5Screate_simple(1, &one, NULL);
+        CHECK(H5Dwrite(d, H5T_NATIVE_INT, ms, s, H5P_DEFAULT, &bad) >= 0);
+        H5Sclose(ms);
+        H5Sclose(s);
+        H5Dclose(d);
+        CHECK(H5Fclose(f) >= 0);
+        int ec = t_run(out, sizeof out, "%s/exchange check %s", t_bin(), rs);
+        if (bad == 11) { CHECK_MSG(ec == 0, "state 11 (GSH) refused:\n%s", out); continue; }
+        CHECK_INT(ec, 1);
+        CHECK_HAS(out, "restart.h5");
+        CHECK_HAS(out, "/state = 12");
+    }
 }
 
 TEST(ex_schema_kinds_and_required_lists_consistent_with_registry)
