@@ -1271,6 +1271,17 @@ static int apply_update(fs_sim *s, int lock_switching)
  * stays within newton_max). *conv = 1 when converged; *conv = 0 with CM_OK when the call's
  * limit stopped it first; CM_NOT_CONVERGED when newton_max is spent. A step continued from
  * an earlier call may converge without a further iteration. */
+/* Newton's 2-cycle check (fs_sim_parts.h): norm, the current iterate's, pushed into hist
+ * (the last four, newest first); 1 when they repeat with period two within 2 %, the two
+ * more than 2x apart and above 100 tol_rel (newton below says where it was seen). */
+int fs_sim_part_two_cycle(double hist[4], double norm, int it, double tol_rel)
+{
+    memmove(hist + 1, hist, 3 * sizeof hist[0]);
+    hist[0] = norm;
+    return it >= 3 && norm > 1e2 * tol_rel && fabs(hist[0] - hist[2]) <= 0.02 * hist[0] &&
+           fabs(hist[1] - hist[3]) <= 0.02 * hist[1] && fabs(hist[0] - hist[1]) > 0.5 * fmax(hist[0], hist[1]);
+}
+
 static int newton(fs_sim *s, int limit, int *iters, int *conv, double *norm_out)
 {
     const fs_model *m = s->m;
@@ -1307,10 +1318,7 @@ static int newton(fs_sim *s, int limit, int *iters, int *conv, double *norm_out)
          * the same cut, 4-6 Newton iterations sooner. (Halving the updates from there was
          * tried: the norm then halves an iteration, 2.8e2 -> 35 in 4, and the step still
          * failed.) */
-        memmove(hist + 1, hist, 3 * sizeof hist[0]);
-        hist[0] = norm;
-        if (it >= 3 && norm > 1e2 * m->tol_rel && fabs(hist[0] - hist[2]) <= 0.02 * hist[0] &&
-            fabs(hist[1] - hist[3]) <= 0.02 * hist[1] && fabs(hist[0] - hist[1]) > 0.5 * fmax(hist[0], hist[1])) {
+        if (fs_sim_part_two_cycle(hist, norm, it, m->tol_rel)) {
             cycle = 1;
             break;
         }

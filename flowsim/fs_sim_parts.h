@@ -51,5 +51,9 @@ void fs_sim_part_source_inflow(const fs_sim *s, int c0, int c1, double in[FS_NEQ
  * docs/physics-flow.md 3.3). */
 double fs_sim_part_next_output(const fs_sim *s);
 double fs_sim_part_balance_scale(const fs_sim *s, int k, double inv_k, double thr_k);
+/* Newton's 2-cycle check: pushes norm (iteration it's) into hist, the last four norms
+ * newest first, and says whether they repeat with period two far from convergence (then
+ * the step fails at once; fs_sim.c newton). */
+int fs_sim_part_two_cycle(double hist[4], double norm, int it, double tol_rel);
 
 #endif

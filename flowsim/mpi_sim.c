@@ -501,10 +501,7 @@ static int newton(fs_mpi_sim *w, int *conv)
         if (w->step_iters >= m->newton_max) break;
         /* fs_sim.c newton: a 2-cycle fails the step at once (the norm is global, so every
          * rank decides alike) */
-        memmove(hist + 1, hist, 3 * sizeof hist[0]);
-        hist[0] = norm;
-        if (it >= 3 && norm > 1e2 * m->tol_rel && fabs(hist[0] - hist[2]) <= 0.02 * hist[0] &&
-            fabs(hist[1] - hist[3]) <= 0.02 * hist[1] && fabs(hist[0] - hist[1]) > 0.5 * fmax(hist[0], hist[1])) {
+        if (fs_sim_part_two_cycle(hist, norm, it, m->tol_rel)) {
             cycle = 1;
             break;
         }
