@@ -222,10 +222,10 @@ static int launch(cp_protocol *pr, const ex_argv *v, const char *log, const char
         CM_FAIL(CM_ERR_INPUT, "%s: the exchange in memory needs a persistent worker (internal)", who);
     char *fb = NULL;
     size_t fl = 0;
-    if (fin) {
+    if (fin) { /* in memory: other, not io */
         double t0 = cm_wall_s();
         CM_TRY(ex_xblock_encode(fin, &fb, &fl));
-        acc->w_io += cm_wall_s() - t0;
+        acc->w_other += cm_wall_s() - t0;
     }
     double t_ov = 0; /* the loop's file work done while the worker computes (cp_protocol_overlap_set) */
     if (!wk) acc->w_io += overlap_run(pr); /* a process per call: before it, waited on */
@@ -263,7 +263,10 @@ static int launch(cp_protocol *pr, const ex_argv *v, const char *log, const char
     /* the call's summary, read and checked against its program's schema (exchange/summary.h):
      * a missing required key is an error, not a zero */
     ex_summary *sm = NULL;
+    double t_sum = cm_wall_s();
+    int from_file = 1;
     if (wk && !strcmp(sum_json, "-")) {
+        from_file = 0;
         /* the summary came on the channel, before the reply (exchange/cmdline.h) */
         size_t sl = 0;
         char *st = cp_worker_take_summary(wk, &sl);
@@ -279,6 +282,9 @@ static int launch(cp_protocol *pr, const ex_argv *v, const char *log, const char
         }
         free(st);
     } else rc = ex_summary_read(sum_json, &sm);
+    /* a summary file read is io; one on the channel parsed and checked in memory, other */
+    if (from_file) acc->w_io += cm_wall_s() - t_sum;
+    else acc->w_other += cm_wall_s() - t_sum;
     if (rc == CM_ERR_IO)
         return cm_error_set_at(__FILE__, __LINE__, CM_ERR_IO, "%s wrote no summary %s (log %s)", who, sum_json, log);
     if (rc) {
@@ -289,6 +295,7 @@ static int launch(cp_protocol *pr, const ex_argv *v, const char *log, const char
     double w = isfinite(sv->wall_total_s) ? sv->wall_total_s : 0.0;
     ci->wall_child = w;
     ci->wall_compute = fmin(w, isfinite(sv->wall_compute_s) ? sv->wall_compute_s : w);
+    ci->wall_io = isfinite(sv->wall_io_s) ? fmin(fmax(sv->wall_io_s, 0.0), w - ci->wall_compute) : w - ci->wall_compute;
     ci->newton = sv->newton_iterations > 0 ? (double)sv->newton_iterations : 0;
     ci->substeps = sv->is_flow && sv->steps > 0 ? (double)sv->steps : 0; /* flowsim's time steps */
     /* the balances of the equations solved; an equation not solved reads as 0 (water,
@@ -310,10 +317,17 @@ static int launch(cp_protocol *pr, const ex_argv *v, const char *log, const char
                : cm_error_set_at(__FILE__, __LINE__, CM_ERR_FORMAT, "%s: %s replied ok without its frame (log %s)", what,
                                  who, log);
         free(f);
-        acc->w_io += cm_wall_s() - t0;
+        acc->w_other += cm_wall_s() - t0; /* in memory */
         return rc;
     }
     return CM_OK;
+}
+
+/* A call's wall time outside its compute: its file work io, the rest other (cp_call_info). */
+static void child_walls(cp_progress *acc, const cp_call_info *ci)
+{
+    acc->w_io += ci->wall_io;
+    acc->w_other += fmax(ci->wall_child - ci->wall_compute - ci->wall_io, 0.0);
 }
 
 int cp_protocol_mech_run(cp_protocol *pr, const char *out, const char *log, cp_progress *acc)
@@ -326,7 +340,7 @@ int cp_protocol_mech_run(cp_protocol *pr, const char *out, const char *log, cp_p
     acc->mech_calls++;
     CM_TRY(launch(pr, &v, log, js, "mechsim run", &ci, acc, NULL, NULL, NULL, -1));
     acc->w_mech += ci.wall_compute;
-    acc->w_io += ci.wall_child - ci.wall_compute;
+    child_walls(acc, &ci);
     return CM_OK;
 }
 
@@ -367,7 +381,7 @@ int cp_protocol_flow(cp_protocol *pr, const cp_flow_call *fc, cp_progress *acc)
     pr->flow_kept = a.defer_save && pr->via_worker && !c->newton_granular;
     pr->flow_converged = ci.flow_converged;
     acc->w_flow += ci.wall_compute;
-    acc->w_io += ci.wall_child - ci.wall_compute;
+    child_walls(acc, &ci);
     acc->newton += (long)ci.newton;
     acc->flow_substeps += (long)ci.substeps;
     for (int q = 0; q < 5; q++) acc->bal[q] = fmax(acc->bal[q], ci.bal[q]);
@@ -451,7 +465,7 @@ int cp_protocol_mech(cp_protocol *pr, const cp_mech_call *mc, cp_progress *acc, 
     }
     if (rc) return rc;
     acc->w_mech += ci.wall_compute;
-    acc->w_io += ci.wall_child - ci.wall_compute;
+    child_walls(acc, &ci);
     if (ci_out) *ci_out = ci;
     if (summary) cp_sfmt(summary, nsum, "%s", js);
     return CM_OK;

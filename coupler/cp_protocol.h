@@ -40,6 +40,8 @@ typedef struct cp_protocol cp_protocol;
 typedef struct {
     double newton, substeps, wall_child;
     double wall_compute;  /* of wall_child: flowsim's Newton, mechsim's solves (the rest: set-up and file I/O) */
+    double wall_io;       /* of wall_child: the child's file reads and writes (its summary's wall_io_s or
+                             wall_s.io; a summary without it: all of wall_child - wall_compute) */
     double bal[5];        /* water, methane, energy, hydrate (kinetic), salt; -1: not solved */
     int flow_converged;   /* flowsim step --newton: the step met its tolerances (a whole solve always does) */
 } cp_call_info;

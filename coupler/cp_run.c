@@ -223,6 +223,16 @@ static int write_relaxed(const char *m2f, const xfile *xf, const char *out, cons
 
 typedef cp_call_info call_info;
 
+/* A block a worker passed, validated as its file would be (cp_xfile.h): in memory, so its
+ * time is summary.json's wall_s.other, not io. */
+static int xf_from_block(cp_ctx *x, cp_xfile *f, const ex_xblock *b)
+{
+    double t0 = cm_wall_s();
+    int rc = cp_xfile_from_block(f, b);
+    x->pg.w_other += cm_wall_s() - t0;
+    return rc;
+}
+
 /* One flowsim step call (cp_protocol_flow), then its flow_to_mech validated. iterate:
  * granularity = newton, the previous iteration's flow state (an unfinished Newton iterate,
  * or this step's converged end): one Newton iteration on from it. */
@@ -244,7 +254,7 @@ static int flow_call(cp_ctx *x, long n, int k, const char *logdir, int attempt, 
     if (!pipe) return xf_read(x, f2m, &x->xf_f2m);
     ex_xblock_free(x->b_f2m);
     x->b_f2m = got;
-    return cp_xfile_from_block(&x->xf_f2m, got);
+    return xf_from_block(x, &x->xf_f2m, got);
 }
 
 /* One mechanics call (cp_protocol_mech), then its mech_to_flow (if any) validated; a call
@@ -273,7 +283,7 @@ static int mech_call(cp_ctx *x, long n, int k, const char *logdir, int attempt, 
     if (!pipe) return m2f ? xf_read(x, m2f, &x->xf_m2f) : CM_OK;
     ex_xblock_free(x->b_m2f);
     x->b_m2f = got;
-    return cp_xfile_from_block(&x->xf_m2f, got);
+    return xf_from_block(x, &x->xf_m2f, got);
 }
 
 /* ---------------------------------------------------------------- one step */

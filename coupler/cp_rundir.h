@@ -69,6 +69,9 @@ typedef struct {
     long n_steps, newton, coupling_iter, dt_cuts, flow_calls, mech_calls, retries, flow_substeps;
     double w_flow, w_mech, w_io, w_spawn, w_total;
     double w_overlap;     /* the loop's file work done while a worker computed (not in w_io) */
+    double w_other;       /* neither compute nor files nor the channel: the children's set-up and summary
+                             and block encoding, the coupler's block encoding, decoding and checks and its
+                             summary parsing (cp_protocol.c); before session 10 part of w_io */
     double bal[5];        /* water, methane, energy, hydrate (kinetic), salt; -1: not solved */
     double res_final;
     double p_well_min, t_well_min, ice_first, sh_well_final, k_well_min, c_well_min, settle_max;

@@ -40,6 +40,8 @@ static const ex_sum_key FLOW[] = {
     {"residual_norm", NUM, "1", OPT, 0, "--newton K: the scaled residual's norm at the end"},
     {"wall_s", NUM, S_, OK_, 0, "the call's wall time"},
     {"wall_flow_s", NUM, S_, OK_, 0, "of which in Newton iterations (the rest is I/O and setup)"},
+    {"wall_io_s", NUM, S_, OPT, 0, "of which reading and writing files (state, iterate, exchange files; "
+                                  "not the blocks of mechsim serve's frames, which are in memory)"},
     {"balance_rel", OBJ, "", OK_, 0, "worst step's relative balance error per equation"},
     {"balance_rel.water", NUM, "1", PARENT, 0, "water"},
     {"balance_rel.methane", NUM, "1", PARENT, 0, "methane"},
@@ -317,7 +319,7 @@ static int fill(const cm_json_doc *d, ex_summary_values *v)
         v->methane_net_inflow_boundaries_kg = onum(d, "production.methane_inventory_kg.net_inflow_boundaries");
         v->methane_net_inflow_sources_kg = onum(d, "production.methane_inventory_kg.net_inflow_sources");
         v->has_model = 0;
-        v->wall_io_s = NAN;
+        v->wall_io_s = onum(d, "wall_io_s"); /* NAN when absent (the MPI flavour) */
         v->settlement_top_max_m = v->displacement_max_m = v->shear_mobilised_max = NAN;
         v->subsidence_top_max_m = v->plastic_radius_well_m = v->plastic_radius_layer_top_m = NAN;
         v->plastic_zones_final = v->shear_mobilised_max_zone = v->plastic_zones_ever = -1;

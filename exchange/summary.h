@@ -81,7 +81,7 @@ typedef struct {
     double methane_net_inflow_boundaries_kg, methane_net_inflow_sources_kg;
     /* mechsim */
     int has_model;
-    double wall_io_s;            /* wall_s.io */
+    double wall_io_s;            /* of wall_total_s, reading and writing files: mechsim wall_s.io, flowsim wall_io_s (NAN: not reported) */
     double settlement_top_max_m, displacement_max_m;
     long plastic_zones_final;
     double shear_mobilised_max;  /* NaN: no Mohr-Coulomb zone */

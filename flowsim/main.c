@@ -375,15 +375,18 @@ static int fresh_sim(serve_cache *sc, const fs_model *m, const fs_snap *sn, fs_s
 
 /* The simulation a call starts on: from the cache when the state file's bytes are known
  * (*used = the entry), else as `flowsim step` makes it (*fresh_entry: the file's bytes and
- * state, for the cache, when the file did not change while it was read). */
+ * state, for the cache, when the file did not change while it was read). *t_io: plus the
+ * time spent reading the file (the summary's wall_io_s; the simulation's copy is not). */
 static int serve_start(serve_cache *sc, const fs_model *m, const char *state_in, fs_sim **out, int *used,
-                       serve_entry *fresh_entry)
+                       serve_entry *fresh_entry, double *t_io)
 {
     *used = -1;
     memset(fresh_entry, 0, sizeof *fresh_entry);
     char *b = NULL;
     size_t len = 0;
+    double t0 = cm_wall_s();
     if (cm_read_file(state_in, &b, &len) != CM_OK) b = NULL; /* fs_restart_read() says why */
+    *t_io += cm_wall_s() - t0;
     cm_error_clear();
     for (int i = 0; b && i < 2; i++) {
         serve_entry *e = &sc->e[i];
@@ -396,11 +399,13 @@ static int serve_start(serve_cache *sc, const fs_model *m, const char *state_in,
     }
     sc->misses++;
     int rc = fresh_sim(sc, m, NULL, out);
+    t0 = cm_wall_s();
     if (!rc) rc = fs_restart_read(state_in, *out);
     char *b2 = NULL;
     size_t len2 = 0;
-    if (!rc && b && cm_read_file(state_in, &b2, &len2) == CM_OK && len2 == len && memcmp(b, b2, len) == 0 &&
-        snap_take(*out, &fresh_entry->snap) == CM_OK) {
+    int same = !rc && b && cm_read_file(state_in, &b2, &len2) == CM_OK && len2 == len && memcmp(b, b2, len) == 0;
+    *t_io += cm_wall_s() - t0;
+    if (same && snap_take(*out, &fresh_entry->snap) == CM_OK) {
         fresh_entry->bytes = b;
         fresh_entry->len = len;
         b = NULL;
@@ -430,6 +435,9 @@ static void serve_prepare(serve_cache *sc, const fs_model *m)
 static int cmd_step(fs_model *m, const step_args *a, serve_cache *sc, cm_fault *fault)
 {
     double t0 = cm_wall_s();
+    /* of the call's wall time, reading and writing files (the summary's wall_io_s): the
+     * coupler reports it as io and the rest outside Newton as set-up and encoding, not io */
+    double t_io = 0, ti;
     const cm_io io = {!a->no_sync, fault}; /* --no-sync: candidates, published by rename */
     fs_sim *s = NULL;
     int rc, used = -1;
@@ -438,12 +446,14 @@ static int cmd_step(fs_model *m, const step_args *a, serve_cache *sc, cm_fault *
     memset(&wrote, 0, sizeof wrote);
     int keep = 0;
     if (sc) { sim_recycle(sc, sc->kept); sc->kept = NULL; } /* a `save` writes this call's state or none */
-    if (sc && a->state) rc = serve_start(sc, m, a->state, &s, &used, &start);
+    if (sc && a->state) rc = serve_start(sc, m, a->state, &s, &used, &start, &t_io);
     else if (sc) rc = fresh_sim(sc, m, NULL, &s);
     else {
         rc = fs_sim_create(m, &s);
         if (!rc) rc = fs_sim_init(s);
+        ti = cm_wall_s();
         if (!rc && a->state) rc = fs_restart_read(a->state, s);
+        t_io += cm_wall_s() - ti;
     }
     if (!rc && a->dt_s > 0) fs_sim_set_time(s, fs_sim_time(s), a->dt_s);
     /* the call's production account (fs_production.h), from the state it starts from and
@@ -471,7 +481,11 @@ static int cmd_step(fs_model *m, const step_args *a, serve_cache *sc, cm_fault *
         if (sc && sc->pipe_in) rc = fs_couple_import_block(s, sc->pipe_in, "the coupler's mech_to_flow frame", jac);
         else rc = cm_error_set_at(__FILE__, __LINE__, CM_ERR_INPUT, "--mech -: takes the block flowsim serve received "
                                   "with the line (a frame), and there is none");
-    } else if (!rc && a->mech) rc = fs_couple_import(s, a->mech, jac);
+    } else if (!rc && a->mech) {
+        ti = cm_wall_s();
+        rc = fs_couple_import(s, a->mech, jac);
+        t_io += cm_wall_s() - ti;
+    }
     fs_counters k0 = rc ? (fs_counters){0} : *fs_sim_counters(s);
     double t_start = rc ? 0 : fs_sim_time(s);
     int converged = 1, iters_step = 0;
@@ -481,7 +495,9 @@ static int cmd_step(fs_model *m, const step_args *a, serve_cache *sc, cm_fault *
         fs_sim_set_output_landing(s, 0);
         fs_sim_set_time(s, t_start, a->to_s - t_start); /* the one step ends at --to */
         rc = fs_sim_step_begin(s);
+        ti = cm_wall_s();
         if (!rc && a->iterate) rc = fs_restart_read_iterate(a->iterate, s, &iters_step);
+        t_io += cm_wall_s() - ti;
         if (!rc) k0 = *fs_sim_counters(s);
         if (!rc) rc = fs_sim_iterate(s, (int)a->newton, &converged, &norm);
         if (!rc && converged && prod) fs_production_step(prod, s);
@@ -490,8 +506,10 @@ static int cmd_step(fs_model *m, const step_args *a, serve_cache *sc, cm_fault *
             rc = cm_error_set_at(__FILE__, __LINE__, CM_ERR_INPUT,
                                  "--newton: the step from t = %.9g s ends at %.9g s, not at --to %.9g s",
                                  t_start, fs_sim_time(s), a->to_s);
+        ti = cm_wall_s();
         if (!rc && !converged) rc = fs_restart_write_iterate(a->save, s, iters_step, &io);
         else if (!rc) rc = fs_restart_write(a->save, s, &io);
+        t_io += cm_wall_s() - ti;
     } else if (!rc) {
         fs_sim_set_stop(s, a->to_s);
         if (warm) {
@@ -542,19 +560,24 @@ static int cmd_step(fs_model *m, const step_args *a, serve_cache *sc, cm_fault *
             } else cm_linsolver_free(spare);
         }
         keep = !rc && sc && a->defer_save;
+        ti = cm_wall_s();
         if (!rc && !keep) rc = fs_restart_write(a->save, s, &io);
         /* serve: the state just written, keyed by the bytes now in the file (the coupler
          * renames it only after the reply) */
-        if (!rc && !keep && sc && (cm_read_file(a->save, &wrote.bytes, &wrote.len) != CM_OK ||
-                          snap_take(s, &wrote.snap) != CM_OK)) {
+        int rd = !rc && !keep && sc ? cm_read_file(a->save, &wrote.bytes, &wrote.len) : CM_OK;
+        t_io += cm_wall_s() - ti;
+        if (!rc && !keep && sc && (rd != CM_OK || snap_take(s, &wrote.snap) != CM_OK)) {
             entry_free(sc, &wrote);
             cm_error_clear();
         }
     }
     if (!rc && a->export_path) {
         fs_couple_tag tag = {a->step, (int)a->iter, a->scheme ? a->scheme : "none", fs_sim_time(s) - t_start};
-        if (strcmp(a->export_path, "-") != 0) rc = fs_couple_export(s, a->export_path, &tag, &io);
-        else if (sc) { ex_xblock_free(sc->pipe_out); sc->pipe_out = NULL; rc = fs_couple_export_block(s, &tag, &sc->pipe_out); }
+        if (strcmp(a->export_path, "-") != 0) {
+            ti = cm_wall_s();
+            rc = fs_couple_export(s, a->export_path, &tag, &io);
+            t_io += cm_wall_s() - ti;
+        } else if (sc) { ex_xblock_free(sc->pipe_out); sc->pipe_out = NULL; rc = fs_couple_export_block(s, &tag, &sc->pipe_out); }
         else rc = cm_error_set_at(__FILE__, __LINE__, CM_ERR_INPUT, "--export -: only in flowsim serve");
     }
     if (a->summary && s) {
@@ -574,6 +597,7 @@ static int cmd_step(fs_model *m, const step_args *a, serve_cache *sc, cm_fault *
             }
             cm_json_num(j, "wall_s", cm_wall_s() - t0);
             cm_json_num(j, "wall_flow_s", k->wall_newton_s - k0.wall_newton_s);
+            cm_json_num(j, "wall_io_s", t_io);
             cm_json_begin_object(j, "balance_rel");
             for (int q = 0; q < m->neq; q++) cm_json_num(j, fs_equation_name(m, q), k->balance_step_worst[q]);
             cm_json_end_object(j);

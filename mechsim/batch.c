@@ -358,7 +358,9 @@ static int exec(ms_session *ss, const char *file, const command *c, ms_model **m
             rc = cm_error_set_at(__FILE__, __LINE__, CM_ERR_INPUT, "%s:%d: `import -` takes the block mechsim serve "
                                  "received with the line (a frame, exchange/cmdline.h), and there is none", file, c->line);
         else rc = ms_io_import_block(m, ss->pipe_in, "the coupler's flow_to_mech frame");
-        st->io_s += cm_wall_s() - t0;
+        /* io_s is file work (the summary's wall_s.io); a frame's block is in memory, so
+         * its decoding and export's encoding below are the rest of the call's wall time */
+        if (strcmp(c->arg, "-") != 0) st->io_s += cm_wall_s() - t0;
         break;
     case C_EXPORT:
         if (!ss->hooks.writer) { /* the MPI flavour's other ranks: rank 0 writes */
@@ -371,7 +373,7 @@ static int exec(ms_session *ss, const char *file, const command *c, ms_model **m
             ss->pipe_out = NULL;
             rc = ms_io_export_block(m, &ss->pipe_out);
         }
-        st->io_s += cm_wall_s() - t0;
+        if (strcmp(c->arg, "-") != 0) st->io_s += cm_wall_s() - t0;
         break;
     case C_SAVE:
         if (!ss->hooks.writer) break;
