@@ -27,11 +27,11 @@ double cp_production_closure(const cp_progress *p)
 }
 
 /* The accepted flow call's own production account added to the run's. */
-static int accept_wells(cp_rundir *d, cp_progress *p, const char *fs_json, long n, double dt)
+static int accept_wells(cp_rundir *d, cp_progress *p, const ex_summary *parsed, const char *fs_json, long n, double dt)
 {
     ex_summary *fs = NULL;
-    CM_TRY(ex_summary_read(fs_json, &fs)); /* production.*: required when the block is there */
-    const ex_summary_values *v = ex_summary_get(fs);
+    if (!parsed) CM_TRY(ex_summary_read(fs_json, &fs)); /* production.*: required when the block is there */
+    const ex_summary_values *v = ex_summary_get(parsed ? parsed : fs);
     double vp = v->methane_produced_cum_kg, mw = v->water_produced_cum_kg, vr = v->methane_released_cum_kg;
     double m0 = v->methane_total_initial_kg, m1 = v->methane_total_final_kg;
     double ib = v->methane_net_inflow_boundaries_kg, is = v->methane_net_inflow_sources_kg;
@@ -59,13 +59,14 @@ static int accept_wells(cp_rundir *d, cp_progress *p, const char *fs_json, long 
 }
 
 int cp_production_accept(cp_rundir *d, cp_progress *p, const cp_config *c, const cp_step_fields *f,
-                         const char *ms_json, const char *fs_json, long n, double t, double dt, int k, double r_phi,
-                         double r_p)
+                         const ex_summary *ms, const ex_summary *fs, const char *ms_json, const char *fs_json, long n,
+                         double t, double dt, int k, double r_phi, double r_p)
 {
-    /* the accepted iteration's mechsim summary (its launch read and checked it already); one
-     * that cannot be read leaves its columns NaN */
-    ex_summary *mt = NULL;
-    if (ex_summary_read(ms_json, &mt) != CM_OK) { mt = NULL; cm_error_clear(); }
+    /* the accepted iteration's mechsim summary (its launch read and checked it already: ms,
+     * else read from its file again); one that cannot be read leaves its columns NaN */
+    ex_summary *own = NULL;
+    if (!ms && ex_summary_read(ms_json, &own) != CM_OK) { own = NULL; cm_error_clear(); }
+    const ex_summary *mt = ms ? ms : own;
     const ex_summary_values *mv = mt ? ex_summary_get(mt) : NULL;
     double settle = mv ? mv->settlement_top_max_m : NAN;
     long plastic = mv && mv->plastic_zones_final > 0 ? mv->plastic_zones_final : 0;
@@ -121,7 +122,7 @@ int cp_production_accept(cp_rundir *d, cp_progress *p, const cp_config *c, const
             p->mob_wall_max = isnan(p->mob_wall_max) ? mw : fmax(p->mob_wall_max, mw);
         }
     }
-    ex_summary_free(mt);
-    if (c->n_wells) CM_TRY(accept_wells(d, p, fs_json, n, dt));
+    ex_summary_free(own);
+    if (c->n_wells) CM_TRY(accept_wells(d, p, fs, fs_json, n, dt));
     return CM_OK;
 }

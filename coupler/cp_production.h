@@ -24,6 +24,7 @@
 
 #include "coupler/cp_config.h"
 #include "coupler/cp_rundir.h"
+#include "exchange/summary.h"
 
 /* Standard conditions as flowsim/fs_production.h defines them (101325 Pa, 273.15 K, ideal
  * gas; produced water at 1000 kg/m3) */
@@ -39,9 +40,12 @@ typedef struct {
 
 /* The accepted step n (t its end, dt its length; k its accepted iteration with residuals
  * r_phi, r_p): ms_json and fs_json the accepted iteration's mechsim and flowsim summaries. */
+/* ms, fs: the accepted calls' summaries as their launch parsed and checked them
+ * (cp_protocol_summary()), so they are not read and parsed again; either NULL: read from its
+ * file (ms_json, fs_json, which also name it in messages). */
 int cp_production_accept(cp_rundir *d, cp_progress *p, const cp_config *c, const cp_step_fields *f,
-                         const char *ms_json, const char *fs_json, long n, double t, double dt, int k, double r_phi,
-                         double r_p);
+                         const ex_summary *ms, const ex_summary *fs, const char *ms_json, const char *fs_json, long n,
+                         double t, double dt, int k, double r_phi, double r_p);
 
 /* R_GW [standard m3 CH4 / m3 water], 0 before any water. */
 double cp_production_gwr(const cp_progress *p);

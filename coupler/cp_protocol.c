@@ -37,6 +37,10 @@ struct cp_protocol {
      * (cp_protocol_keep_summaries); NULL: none (or they came as files) */
     char *sum_text[2];
     size_t sum_len[2];
+    /* the same two calls' summaries as parsed and checked by launch (whether they came on
+     * the channel or as files), for cp_protocol_summary(): the accepted step's row is made
+     * from them without reading and parsing the files again */
+    ex_summary *sum_doc[2];
     /* cp_protocol_overlap_set: the job the next worker call runs, and the last job's status */
     int (*ov_fn)(void *ctx);
     void *ov_ctx;
@@ -109,6 +113,8 @@ void cp_protocol_free(cp_protocol *pr)
     if (pr->workers_up) { cp_worker_free(&pr->wf); cp_worker_free(&pr->wm); }
     free(pr->sum_text[0]);
     free(pr->sum_text[1]);
+    ex_summary_free(pr->sum_doc[0]);
+    ex_summary_free(pr->sum_doc[1]);
     free(pr);
 }
 
@@ -302,7 +308,10 @@ static int launch(cp_protocol *pr, const ex_argv *v, const char *log, const char
      * methane, energy) or -1 (hydrate, salt: left out of the run's summary) */
     for (int q = 0; q < 5; q++) ci->bal[q] = isfinite(sv->balance_rel[q]) ? sv->balance_rel[q] : q < 3 ? 0 : -1;
     ci->flow_converged = sv->converged;
-    ex_summary_free(sm);
+    if (keep >= 0) { /* kept for cp_protocol_summary() */
+        ex_summary_free(pr->sum_doc[keep]);
+        pr->sum_doc[keep] = sm;
+    } else ex_summary_free(sm);
     /* the round trip: the worker's wall time, or the loop's overlapped file work when that
      * was longer (the excess is io, above), then the channel */
     double hidden = fmin(t_ov, w);
@@ -507,6 +516,11 @@ int cp_protocol_flow_save(cp_protocol *pr, long n, int k, long session, cp_progr
 {
     CM_TRY(cp_protocol_flow_save_begin(pr, n, k, session, acc));
     return cp_protocol_flow_save_end(pr, acc);
+}
+
+const ex_summary *cp_protocol_summary(const cp_protocol *pr, int which)
+{
+    return pr && (which == 0 || which == 1) ? pr->sum_doc[which] : NULL;
 }
 
 int cp_protocol_keep_summaries(cp_protocol *pr, const char *flow_json, const char *mech_json)

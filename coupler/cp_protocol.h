@@ -32,6 +32,7 @@
 
 #include "coupler/cp_config.h"
 #include "coupler/cp_rundir.h"
+#include "exchange/summary.h"
 #include "exchange/xblock.h"
 
 typedef struct cp_protocol cp_protocol;
@@ -126,6 +127,10 @@ int cp_protocol_mech(cp_protocol *pr, const cp_mech_call *mc, cp_progress *acc, 
  * atomic, not durable), for cp_production and the user; the other iterations' are read
  * from the channel only. A no-op when the summaries came as files. */
 int cp_protocol_keep_summaries(cp_protocol *pr, const char *flow_json, const char *mech_json);
+/* The summary of the last flow call (which = 0) or of the last mechanics call with an import
+ * (1) as its launch parsed and checked it (exchange/summary.h), whichever way it came; NULL
+ * before such a call (or a failed parse). Owned by pr, valid until the next such call. */
+const ex_summary *cp_protocol_summary(const cp_protocol *pr, int which);
 
 /* flowsim serve kept the state of step n's accepted iteration k: `save
  * RUN/work/flow_N_K_sS.h5 --no-sync` (session s). */

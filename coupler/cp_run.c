@@ -690,7 +690,8 @@ static int accept_step(cp_ctx *x, long n, double t, double dt, double dt_next, c
     /* results from the accepted iteration: history.csv's row (written by commit_rest, not
      * synced: a checkpoint makes it durable with the step's files, one batch of fsyncs) */
     const cp_step_fields fields = {x->n, x->f_p, x->f_pa, x->f_pg, x->f_t, x->f_sa, x->f_sg, x->f_sh, x->f_si, x->m_phi};
-    CM_TRY(cp_production_accept(x->rd, p, c, &fields, so->ms_json, so->fs_json, n, t, dt, k, so->r_phi, so->r_p));
+    CM_TRY(cp_production_accept(x->rd, p, c, &fields, cp_protocol_summary(x->pr, 1), cp_protocol_summary(x->pr, 0),
+                                so->ms_json, so->fs_json, n, t, dt, k, so->r_phi, so->r_p));
     cp_rundir_hist_add(x->rd, "\n");
     /* the accepted candidates renamed into state/ and mech/ now (the next step's calls read
      * them), the record of the step taken; the rest of the commit (commit_rest) runs while
