@@ -71,7 +71,7 @@ static double overlap_run(cp_protocol *pr)
 
 int cp_protocol_overlap_flush(cp_protocol *pr, cp_progress *acc)
 {
-    acc->w_io += overlap_run(pr);
+    while (pr->ov_fn) acc->w_io += overlap_run(pr); /* a job may set its next part (cp_protocol_overlap_set) */
     int rc = pr->ov_rc;
     pr->ov_rc = CM_OK;
     if (rc) return cm_error_set_at(__FILE__, __LINE__, rc, "%s", pr->ov_msg);
@@ -234,7 +234,7 @@ static int launch(cp_protocol *pr, const ex_argv *v, const char *log, const char
         acc->w_other += cm_wall_s() - t0;
     }
     double t_ov = 0; /* the loop's file work done while the worker computes (cp_protocol_overlap_set) */
-    if (!wk) acc->w_io += overlap_run(pr); /* a process per call: before it, waited on */
+    while (!wk && pr->ov_fn) acc->w_io += overlap_run(pr); /* a process per call: before it, waited on */
     int rc = wk ? cp_worker_send_frame(wk, line, fb, fl) : cp_proc_run(v->argv, log, limit, &pr->calls, &res);
     free(fb);
     if (wk) t_ov = overlap_run(pr);

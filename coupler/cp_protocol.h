@@ -147,7 +147,9 @@ int cp_protocol_flow_save_end(cp_protocol *pr, cp_progress *acc);
  * is awaited, or by cp_protocol_overlap_flush(). Accounting (cp_progress): the part of fn's
  * wall time beyond the worker's reported wall time is io (the loop waited on its own file
  * work), the rest w_overlap (hidden behind the worker); that call's spawn is its round trip
- * minus the larger of the two. fn's status and message are kept for the flush. */
+ * minus the larger of the two. fn's status and message are kept for the flush. fn may set
+ * the next job (its next part, for the call after) with cp_protocol_overlap_set(); the flush
+ * runs them all. */
 void cp_protocol_overlap_set(cp_protocol *pr, int (*fn)(void *ctx), void *ctx);
 /* Runs a job still pending (its whole wall time as io in acc), then returns the status of
  * the last job (its message set again: CM_OK when none failed) and forgets it. */

@@ -81,6 +81,7 @@ typedef struct {
      * computes (accept_step, commit_rest; cp_protocol_overlap_set) */
     struct {
         int on, ckpt, blocks;
+        int stage;               /* commit_stage(): the next of its two stages */
         long n;
         int k;
         cp_step_files sf;
@@ -246,9 +247,9 @@ static int flow_call(cp_ctx *x, long n, int k, const char *logdir, int attempt, 
                              pipe ? x->b_in : NULL, pipe ? &got : NULL};
     int rc = cp_protocol_flow(x->pr, &fc, &x->pg);
     x->transient = cp_protocol_transient(x->pr);
-    /* the last step's commit ran while flowsim computed (accept_step): its failure first */
-    int orc = cp_protocol_overlap_flush(x->pr, &x->pg);
-    if (orc) return orc;
+    /* the last step's commit runs in stages while the workers compute (accept_step): its
+     * first stage in this call, the rest in the mechanics call, whose flush reports a
+     * failure; after a failed call, the next call or the flush runs what is left */
     if (rc) return rc;
     x->flow_converged = cp_protocol_flow_converged(x->pr);
     if (!pipe) return xf_read(x, f2m, &x->xf_f2m);
@@ -629,24 +630,28 @@ static int ts_diverging(cp_ctx *x)
  * reports its failure), else at once. A kill before it ends leaves the last commit's
  * record, which a resume continues from (the step's row and files after it are dropped or
  * written again). */
-static int commit_rest(cp_ctx *x)
+static int commit_stage(cp_ctx *x, int one_stage)
 {
     if (!x->pend.on) return CM_OK;
-    x->pend.on = 0;
     const cp_config *c = &x->cfg;
     long n = x->pend.n;
     int k = x->pend.k;
     int rc = CM_OK;
-    if (x->pend.blocks) {
-        char f2m[PATHN], m2f[PATHN];
-        const cm_io cand = {0, NULL};
-        rc = cp_iter_path(x->run, n, k, 0, "flow_to_mech", f2m, sizeof f2m);
-        if (!rc) rc = cp_iter_path(x->run, n, k, 0, "mech_to_flow", m2f, sizeof m2f);
-        if (!rc && x->pend.f2m) rc = ex_xblock_write_file(x->pend.f2m, f2m, &cand);
-        if (!rc && x->b_acc) rc = ex_xblock_write_file(x->b_acc, m2f, &cand);
+    if (x->pend.stage == 0) {
+        x->pend.stage = 1;
+        if (x->pend.blocks) {
+            char f2m[PATHN], m2f[PATHN];
+            const cm_io cand = {0, NULL};
+            rc = cp_iter_path(x->run, n, k, 0, "flow_to_mech", f2m, sizeof f2m);
+            if (!rc) rc = cp_iter_path(x->run, n, k, 0, "mech_to_flow", m2f, sizeof m2f);
+            if (!rc && x->pend.f2m) rc = ex_xblock_write_file(x->pend.f2m, f2m, &cand);
+            if (!rc && x->b_acc) rc = ex_xblock_write_file(x->b_acc, m2f, &cand);
+        }
+        ex_xblock_free(x->pend.f2m);
+        x->pend.f2m = NULL;
+        if (!rc && one_stage) return CM_OK;
     }
-    ex_xblock_free(x->pend.f2m);
-    x->pend.f2m = NULL;
+    x->pend.on = 0;
     if (!rc) rc = cp_iter_accept(x->run, n, k, c->keep_iter_all);
     /* history.csv's row (not synced): the checkpoint makes it durable with the step's files */
     const cm_io atomic_only = {0, NULL};
@@ -659,6 +664,7 @@ static int commit_rest(cp_ctx *x)
         rc = cp_rundir_commit(x->rd, &x->pend.rec, x->pend.ckpt);
     }
     if (rc) {
+        x->pend.on = 0;
         char m[3072];
         cp_sfmt(m, sizeof m, "%s", cm_error_msg());
         return cm_error_set_at(__FILE__, __LINE__, rc, "accepting step %ld: %s (the run stays at step %ld, resumable)",
@@ -669,7 +675,20 @@ static int commit_rest(cp_ctx *x)
     return CM_OK;
 }
 
-static int commit_rest_cb(void *vx) { return commit_rest(vx); }
+/* The whole of it at once (no persistent workers, and the flush). */
+static int commit_rest(cp_ctx *x) { return commit_stage(x, 0); }
+
+/* The job of the calls after an accept: a stage a call, so that the step's first flow call
+ * hides the exchange files' writing and its first mechanics call the rest (a flow call of
+ * the report's column takes 0.2-0.3 ms, the whole commit ~1.2 ms: inside one call most of
+ * it was waited on); the second stage is armed for the next call. */
+static int commit_stage_cb(void *vx)
+{
+    cp_ctx *x = vx;
+    int rc = commit_stage(x, 1);
+    if (!rc && x->pend.on) cp_protocol_overlap_set(x->pr, commit_stage_cb, x);
+    return rc;
+}
 
 /* A commit still pending done now (before anything reads the run folder or ends the
  * session), its failure reported. */
@@ -713,7 +732,8 @@ static int accept_step(cp_ctx *x, long n, double t, double dt, double dt_next, c
     x->pend.f2m = x->pend.blocks ? x->b_f2m : NULL; /* the next flow call replaces b_f2m */
     if (x->pend.blocks) x->b_f2m = NULL;
     x->pend.on = 1;
-    if (x->pend.blocks) cp_protocol_overlap_set(x->pr, commit_rest_cb, x);
+    x->pend.stage = 0;
+    if (x->pend.blocks) cp_protocol_overlap_set(x->pr, commit_stage_cb, x);
     else CM_TRY(commit_rest(x));
     p->w_io += cm_wall_s() - tw;
     if (c->predictor_linear) { /* this step's first input becomes the step before's */
