@@ -342,9 +342,13 @@ cost_row() { # label, bin folder, scene, out
     read wall us ss < "$TMP/tc"
     num() { grep -E "\"$1\": *[-0-9]" "$s" | head -1 | sed 's/.*: *//; s/,//'; }
     res=$(tail -1 "$4/history.csv" | cut -d, -f8)
+    # other (summary.json wall_s.other, session 10 on; before, part of io): set-up, summaries and
+    # blocks in memory, neither files nor the channel nor compute; io+spawn+other %: everything
+    # that is not flow or mech, so that moving time from io to other never meets a target
+    ot=$(num other); ot=${ot:-0}
     awk -v l="$1" -v st=$(num steps) -v it=$(num coupling_iterations) -v t=$(num total) -v i=$(num io) -v sp=$(num spawn) \
-        -v f=$(num flow) -v m=$(num mech) -v c="$us $ss" -v r="$res" \
-        'BEGIN {split(c, cc, " "); printf "   %-8s %6d %9.2f %8.2f %8.2f %7.2f %6.2f %6.2f %6.2f %10.1f%% %14s\n", l, st, it/st, t, cc[1]+cc[2], i, sp, f, m, 100*(i+sp)/t, r}'
+        -v f=$(num flow) -v m=$(num mech) -v o=$ot -v c="$us $ss" -v r="$res" \
+        'BEGIN {split(c, cc, " "); printf "   %-8s %6d %9.2f %8.2f %8.2f %7.2f %6.2f %6.2f %6.2f %6.2f %10.1f%% %10.1f%% %14s\n", l, st, it/st, t, cc[1]+cc[2], i, sp, o, f, m, 100*(i+sp)/t, 100*(i+sp+o)/t, r}'
     # for ratio_row: wall, cpu, io + spawn
     awk -v t=$(num total) -v i=$(num io) -v sp=$(num spawn) -v c="$us $ss" \
         'BEGIN {split(c, cc, " "); print t, cc[1]+cc[2], i+sp}' > "$4.vals"
@@ -360,7 +364,7 @@ ratio_row() { # before out, after out: after / before of wall, cpu and io + spaw
 for sc in tz60 report; do
     if [ $sc = tz60 ]; then scene="$TMP/tz60.ini"; echo "   60-cell Terzaghi column (above; last column: the base pressure at 4500 s, Pa)"
     else scene=cases/report-10x20.ini; echo "   report scene (cases/report-10x20.ini, 15 days; last column: history.csv's 8th column at the end)"; fi
-    printf "   %-8s %6s %9s %8s %8s %7s %6s %6s %6s %11s %14s\n" code steps iter/step wall_s cpu_s io_s spawn flow mech "io+spawn %" result
+    printf "   %-8s %6s %9s %8s %8s %7s %6s %6s %6s %6s %11s %11s %14s\n" code steps iter/step wall_s cpu_s io_s spawn other flow mech "io+spawn %" "+other %" result
     echo "   load: $(uptime | sed 's/.*load average: //')"
     if [ -n "${BENCH_BEFORE:-}" ] && [ -x "$BENCH_BEFORE/coupler" ]; then cost_row before "$BENCH_BEFORE" "$scene" "$TMP/cost_${sc}_before"
     else echo "   before   (set BENCH_BEFORE=DIR to a bin folder of the code before)"; fi
@@ -383,8 +387,19 @@ for sc in tz60 report; do
         || echo "   (durable: a checkpoint every step; history.csv DIFFERENT from after)"
     echo "   load after: $(uptime | sed 's/.*load average: //')"
 done
+# the two figures against their targets, from the after rows above
+if [ -f "$TMP/cost_tz60_after.vals" ] && [ -f "$TMP/cost_report_after.vals" ]; then
+    read tw tc tis < "$TMP/cost_tz60_after.vals"
+    read rw rc ris < "$TMP/cost_report_after.vals"
+    awk -v tw=$tw -v tis=$tis -v rw=$rw 'BEGIN {
+        printf "   issue 12 targets: Terzaghi column io + spawn %.1f %% of wall (target <= 25 %%: %s); report scene persistent %.2f s wall (target <= 1.0 s: %s)\n",
+               100 * tis / tw, (tis <= 0.25 * tw ? "met" : "not met"), rw, (rw <= 1.0 ? "met" : "not met")}'
+fi
 echo "   targets (issue 12): Terzaghi column io + spawn <= 25 % of wall, <= 5 coupling iterations per step;"
 echo "   report scene persistent <= 1.0 s; the results the same within the coupling tolerance (1 Pa)."
+echo "   other (session 10 on; in io before): the children's time outside Newton, solves and file work (a"
+echo "   simulation's set-up, secondaries outside Newton, a restored model's copy, summaries, frame blocks) and"
+echo "   the coupler's frame and summary work in memory; +other %: io + spawn + other, all that is not compute."
 echo "   cpu_s: user + system of the coupler and its workers; flow, mech: the children's Newton and solve time."
 echo "   after: every step commits by rename, a durable checkpoint (fsyncs) every checkpoint_interval_s = 10 s"
 echo "   of wall and at the last step; durable: the same binaries with a checkpoint every step."
