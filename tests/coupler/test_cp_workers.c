@@ -300,3 +300,39 @@ TEST(cp_workers_summary_on_the_channel)
         cp_worker_free(&w);
     }
 }
+
+/* The split of summary.json's wall_s (docs/architecture.md 6) accounts each interval of the
+ * session once: per call, the worker's wall time (its Newton or solves, file work and the
+ * rest, as its own summary reports them) plus the overlapped commit beyond it plus the
+ * channel make the call's round trip, and the coupler's own intervals do not overlap, so
+ * flow + mech + io + spawn + other cannot exceed total (a part counted twice, as a flush
+ * inside a timed commit once was, breaks it); and a call's own file work is part of its
+ * time outside compute: flowsim's wall_io_s <= wall_s - wall_flow_s, mechsim's wall_s.io
+ * + wall_s.mech <= wall_s.total. */
+TEST(cp_workers_wall_split_adds_up)
+{
+    const char *d = t_tmpdir();
+    static char scb[4096];
+    char out[8192], rp[4096], js[4200];
+    const char *sc = short_report(scb, sizeof scb, d, "rep_split", "1", "workers = persistent");
+    snprintf(rp, sizeof rp, "%s/split", d);
+    CHECK_MSG(t_run(out, sizeof out, "%s/coupler run %s --out %s --quiet", t_bin(), sc, rp) == 0, "%s", out);
+    snprintf(js, sizeof js, "%s/summary.json", rp);
+    static const char *const part[5] = {"wall_s.flow", "wall_s.mech", "wall_s.io", "wall_s.spawn", "wall_s.other"};
+    double sum = 0, total = t_json_num(js, "wall_s.total");
+    for (int i = 0; i < 5; i++) {
+        double v = t_json_num(js, part[i]);
+        CHECK_MSG(isfinite(v) && v >= 0, "%s = %g", part[i], v);
+        sum += v;
+    }
+    CHECK_MSG(sum <= total * (1 + 1e-9), "parts %.6f s > total %.6f s", sum, total);
+    CHECK(t_json_num(js, "wall_s.other") > 0); /* summaries parsed, blocks decoded: never nothing */
+    /* the accepted calls' own summaries (logs/step_N/, written when the step is accepted) */
+    CHECK_INT(t_run(out, sizeof out, "ls %s/logs/step_000001/*_flow.json %s/logs/step_000001/*_mech.json", rp, rp), 0);
+    char fj[4096], mj[4096];
+    CHECK_MSG(sscanf(out, "%4095s %4095s", fj, mj) == 2, "%s", out);
+    double fw = t_json_num(fj, "wall_s"), ff = t_json_num(fj, "wall_flow_s"), fi = t_json_num(fj, "wall_io_s");
+    CHECK_MSG(fi >= 0 && ff >= 0 && fi + ff <= fw * (1 + 1e-9), "%s: wall %g, flow %g, io %g", fj, fw, ff, fi);
+    double mw = t_json_num(mj, "wall_s.total"), mm = t_json_num(mj, "wall_s.mech"), mi = t_json_num(mj, "wall_s.io");
+    CHECK_MSG(mi >= 0 && mm > 0 && mi + mm <= mw * (1 + 1e-9), "%s: total %g, mech %g, io %g", mj, mw, mm, mi);
+}
