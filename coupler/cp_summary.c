@@ -20,15 +20,15 @@ static void put_wall(cm_json *j, const cp_summary_in *in)
     cm_json_num(j, "other", p->w_other);
     cm_json_str(j, "split", "flow: flowsim's Newton iterations; mech: mechsim's solves; io: file reads and writes "
                 "waited on: the coupler's (exchange files read and validated, batch files, history, progress, "
-                "summaries kept in logs/, an accepted step's commit) and the children's own (the flow state and "
-                "the SAV read and written, restore's read of the SAV, exchange and results files); other: the "
-                "rest of the children's wall time outside Newton and solves (a simulation's set-up and start "
-                "state, the secondaries outside Newton, a restored model's copy, the summary's text, the "
-                "blocks of the frames encoded and decoded) and the coupler's work on each call in memory "
-                "(frames encoded, decoded and checked, summaries parsed and checked); spawn: see "
+                "summaries kept in logs/, an accepted step's commit) and the children's own (the flow state "
+                "read, written and read back, restore's read of the SAV with its model's copy, save, exchange "
+                "and results files); other: the rest of the children's wall time outside Newton and solves (a "
+                "simulation's set-up and start state, the secondaries outside Newton, the received block "
+                "applied and the reply's built, the production account) and the coupler's work on each call "
+                "in memory (frames encoded, decoded and checked, summaries parsed and checked); spawn: see "
                 "spawn_method; io_overlapped (not part of total): the coupler's file work done while a "
                 "persistent worker computed (an accepted step's exchange files, history row, hashes and commit, "
-                "during the next call), which the loop did not wait on");
+                "during the next step's first flow and mechanics calls), which the loop did not wait on");
     cm_json_str(j, "spawn_method", in->cfg->workers == CP_WORKERS_PERSISTENT
                 ? "per call: round trip seen by the coupler minus the worker's own reported wall_s, or minus the "
                   "overlapped file work when that was longer (command and reply over the socket, the worker's "
