@@ -32,6 +32,7 @@
 
 #include "coupler/cp_config.h"
 #include "coupler/cp_rundir.h"
+#include "exchange/summary.h"
 #include "exchange/xblock.h"
 
 typedef struct cp_protocol cp_protocol;
@@ -40,6 +41,8 @@ typedef struct cp_protocol cp_protocol;
 typedef struct {
     double newton, substeps, wall_child;
     double wall_compute;  /* of wall_child: flowsim's Newton, mechsim's solves (the rest: set-up and file I/O) */
+    double wall_io;       /* of wall_child: the child's file reads and writes (its summary's wall_io_s or
+                             wall_s.io; a summary without it: all of wall_child - wall_compute) */
     double bal[5];        /* water, methane, energy, hydrate (kinetic), salt; -1: not solved */
     int flow_converged;   /* flowsim step --newton: the step met its tolerances (a whole solve always does) */
 } cp_call_info;
@@ -124,6 +127,10 @@ int cp_protocol_mech(cp_protocol *pr, const cp_mech_call *mc, cp_progress *acc, 
  * atomic, not durable), for cp_production and the user; the other iterations' are read
  * from the channel only. A no-op when the summaries came as files. */
 int cp_protocol_keep_summaries(cp_protocol *pr, const char *flow_json, const char *mech_json);
+/* The summary of the last flow call (which = 0) or of the last mechanics call with an import
+ * (1) as its launch parsed and checked it (exchange/summary.h), whichever way it came; NULL
+ * before such a call (or a failed parse). Owned by pr, valid until the next such call. */
+const ex_summary *cp_protocol_summary(const cp_protocol *pr, int which);
 
 /* flowsim serve kept the state of step n's accepted iteration k: `save
  * RUN/work/flow_N_K_sS.h5 --no-sync` (session s). */
@@ -140,7 +147,9 @@ int cp_protocol_flow_save_end(cp_protocol *pr, cp_progress *acc);
  * is awaited, or by cp_protocol_overlap_flush(). Accounting (cp_progress): the part of fn's
  * wall time beyond the worker's reported wall time is io (the loop waited on its own file
  * work), the rest w_overlap (hidden behind the worker); that call's spawn is its round trip
- * minus the larger of the two. fn's status and message are kept for the flush. */
+ * minus the larger of the two. fn's status and message are kept for the flush. fn may set
+ * the next job (its next part, for the call after) with cp_protocol_overlap_set(); the flush
+ * runs them all. */
 void cp_protocol_overlap_set(cp_protocol *pr, int (*fn)(void *ctx), void *ctx);
 /* Runs a job still pending (its whole wall time as io in acc), then returns the status of
  * the last job (its message set again: CM_OK when none failed) and forgets it. */
