@@ -20,6 +20,7 @@
 #include "tests/testlib.h"
 #include "tests/coupler/tiny_terzaghi.h"
 
+#include <dirent.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -56,8 +57,37 @@ static double urand(void)
     return (double)(rng >> 11) / 9007199254740992.0;
 }
 
+/* Whether a live (not zombie) process of process group pgid remains, from /proc. */
+static int group_alive(pid_t pgid)
+{
+    DIR *dir = opendir("/proc");
+    if (!dir) return 0;
+    int alive = 0;
+    struct dirent *e;
+    while (!alive && (e = readdir(dir))) {
+        if (e->d_name[0] < '0' || e->d_name[0] > '9') continue;
+        char path[300], buf[512];
+        snprintf(path, sizeof path, "/proc/%s/stat", e->d_name);
+        FILE *f = fopen(path, "r");
+        if (!f) continue;
+        size_t n = fread(buf, 1, sizeof buf - 1, f);
+        fclose(f);
+        buf[n] = 0;
+        char *rp = strrchr(buf, ')'); /* the command name may hold spaces */
+        char state = 0;
+        long ppid = 0, pgrp = 0;
+        if (rp && sscanf(rp + 1, " %c %ld %ld", &state, &ppid, &pgrp) == 3 && pgrp == (long)pgid && state != 'Z')
+            alive = 1;
+    }
+    closedir(dir);
+    return alive;
+}
+
 /* `coupler run` in its own process group, SIGKILLed with the group after delay_s; its
- * wait status (0 when it ended first). */
+ * wait status (0 when it ended first). It returns when no process of the group is alive:
+ * a child the kill caught between fork and exec holds the run folder's lock until it has
+ * died (the lock's descriptor closes at exec, not at fork), and at load that can outlast
+ * the coupler's own waitpid by milliseconds; a resume then is refused "in use", rightly. */
 static int run_killed_after(const char *scene, const char *run, const char *workers, double delay_s)
 {
     char exe[4096];
@@ -76,6 +106,10 @@ static int run_killed_after(const char *scene, const char *run, const char *work
     kill(-pid, SIGKILL);
     int st = 0;
     waitpid(pid, &st, 0);
+    for (int i = 0; i < 10000 && group_alive(pid); i++) { /* at most ~10 s */
+        struct timespec ms = {0, 1000000};
+        nanosleep(&ms, NULL);
+    }
     return st;
 }
 
