@@ -106,6 +106,14 @@ struct cm_linsolver {
     int sa_reused;            /* the current factorisation kept the hierarchy */
     int sa_ok;                /* the last solve converged */
     const int *sa_cp, *sa_ri; /* the pattern arrays the hierarchy references (saamg.h) */
+    /* the block ILU on a pattern of its own (cm_linsolver_set_ilu_order / _fill): rows and
+     * columns in the order ford (new -> old block), fill of level ffill; f_on when built */
+    int *ford, nford, ffill;
+    int f_on, f_dirty;
+    int *fptr, *fcol, *fdiag, *fiperm;
+    long fnnz;
+    long *fmap;               /* block q of as -> its block in lu */
+    double *fbuf;             /* the permuted vector of ilu0_apply */
 };
 
 
@@ -303,6 +311,12 @@ static void ilu_free_struct(cm_linsolver *s)
     free(s->amg_pcol);
     s->amg_pcol = NULL;
     s->amg_good = 0;
+    free(s->fptr); free(s->fcol); free(s->fdiag); free(s->fiperm); free(s->fmap); free(s->fbuf);
+    s->fptr = s->fcol = s->fdiag = s->fiperm = NULL;
+    s->fmap = NULL;
+    s->fbuf = NULL;
+    s->f_on = 0;
+    s->fnnz = 0;
 }
 
 static void krylov_z_free(cm_linsolver *s)
@@ -316,6 +330,8 @@ static void ilu_free(cm_linsolver *s)
 {
     krylov_z_free(s);
     ilu_free_struct(s);
+    free(s->ford);
+    s->ford = NULL;
     free(s->pidx); free(s->pdx);
     s->pidx = NULL;
     s->pdx = NULL;
@@ -386,6 +402,109 @@ static int ilu_build(cm_linsolver *s, const cm_sparse *a)
     /* the slots are distinct entries of the block pattern: as many as it has, they fill it */
     s->as_full = a->nnz == u * bs;
     s->nb_built = nb;
+    s->f_dirty = s->ford || s->ffill > 0;
+    return CM_OK;
+}
+
+/* The factor's own block pattern (cm_linsolver_set_ilu_order, cm_linsolver_set_ilu_fill):
+ * the block rows and columns renumbered by s->ford (new -> old), then the fill of level
+ * s->ffill by the symbolic ILU(k) rule lev(i,j) = min over k of lev(i,k) + lev(k,j) + 1,
+ * an entry kept while its level is <= ffill, the entries of A at level 0 (Saad 2003,
+ * "Iterative methods for sparse linear systems", 2nd ed., 10.3.3). Neither requested: the
+ * factor uses the matrix's own pattern (f_on = 0). O(nnz of the factor x row length). */
+static int ilu_fpat_build(cm_linsolver *s)
+{
+    const int nbr = s->nbr, bs = s->nb_built * s->nb_built, p = s->ffill;
+    free(s->fptr); free(s->fcol); free(s->fdiag); free(s->fiperm); free(s->fmap); free(s->fbuf);
+    s->fptr = s->fcol = s->fdiag = s->fiperm = NULL;
+    s->fmap = NULL;
+    s->fbuf = NULL;
+    s->f_on = 0;
+    s->f_dirty = 0;
+    long need = s->nnzb;
+    if (s->ford || p > 0) {
+        if (s->ford && s->nford != nbr)
+            CM_FAIL(CM_ERR_INTERNAL, "linsolver: ILU ordering of %d blocks for %d block rows", s->nford, nbr);
+        const int *perm = s->ford;
+        long cap = s->nnzb + nbr, k = 0;
+        int *lev = malloc((size_t)nbr * sizeof(int)), *nxt = malloc((size_t)(nbr + 1) * sizeof(int));
+        unsigned char *flev = malloc((size_t)cap);
+        s->fiperm = malloc((size_t)nbr * sizeof(int));
+        s->fptr = malloc((size_t)(nbr + 1) * sizeof(int));
+        s->fcol = malloc((size_t)cap * sizeof(int));
+        s->fdiag = malloc((size_t)nbr * sizeof(int));
+        s->fmap = malloc((size_t)s->nnzb * sizeof(long));
+        s->fbuf = perm ? malloc((size_t)s->n * sizeof(double)) : NULL;
+        int ok = lev && nxt && flev && s->fiperm && s->fptr && s->fcol && s->fdiag && s->fmap && (!perm || s->fbuf);
+        for (int i = 0; ok && i < nbr; i++) { lev[i] = -1; s->fiperm[perm ? perm[i] : i] = i; }
+        if (ok) s->fptr[0] = 0;
+        for (int I = 0; ok && I < nbr; I++) {
+            const int i = perm ? perm[I] : I, head = nbr;
+            nxt[head] = -1;
+            /* the row of A, renumbered, as a sorted list (head: before every column) */
+            for (int q = s->bptr[i]; q < s->bptr[i + 1]; q++) {
+                const int J = s->fiperm[s->bcol[q]];
+                int a = head;
+                while (nxt[a] >= 0 && nxt[a] < J) a = nxt[a];
+                nxt[J] = nxt[a];
+                nxt[a] = J;
+                lev[J] = 0;
+            }
+            /* elimination by the earlier rows K < I of the list, in increasing order */
+            for (int K = nxt[head]; K >= 0 && K < I; K = nxt[K]) {
+                for (int q = s->fdiag[K] + 1; q < s->fptr[K + 1]; q++) {
+                    const int J = s->fcol[q], l = lev[K] + flev[q] + 1;
+                    if (l > p) continue;
+                    if (lev[J] >= 0) { if (l < lev[J]) lev[J] = l; continue; }
+                    int a = K;
+                    while (nxt[a] >= 0 && nxt[a] < J) a = nxt[a];
+                    nxt[J] = nxt[a];
+                    nxt[a] = J;
+                    lev[J] = l;
+                }
+            }
+            s->fdiag[I] = -1;
+            for (int J = nxt[head]; J >= 0; J = nxt[J]) {
+                if (k == cap) {
+                    cap *= 2;
+                    int *c2 = realloc(s->fcol, (size_t)cap * sizeof(int));
+                    unsigned char *l2 = c2 ? realloc(flev, (size_t)cap) : NULL;
+                    if (c2) s->fcol = c2;
+                    if (l2) flev = l2;
+                    if (!c2 || !l2) { ok = 0; break; }
+                }
+                if (J == I) s->fdiag[I] = (int)k;
+                s->fcol[k] = J;
+                flev[k++] = (unsigned char)lev[J];
+                lev[J] = -1;
+            }
+            s->fptr[I + 1] = (int)k;
+            if (ok && s->fdiag[I] < 0) {
+                free(lev); free(nxt); free(flev);
+                CM_FAIL(CM_ERR_INTERNAL, "linsolver: block row %d has no diagonal block", i);
+            }
+        }
+        free(lev); free(nxt); free(flev);
+        if (!ok) CM_FAIL(CM_ERR_NOMEM, "ilu: out of memory for the factor's pattern");
+        for (int i = 0; i < nbr; i++) {
+            const int I = s->fiperm[i];
+            for (int q = s->bptr[i]; q < s->bptr[i + 1]; q++) {
+                const int J = s->fiperm[s->bcol[q]];
+                int lo = s->fptr[I], hi = s->fptr[I + 1] - 1;
+                while (lo < hi) {
+                    int mid = (lo + hi) / 2;
+                    if (s->fcol[mid] < J) lo = mid + 1; else hi = mid;
+                }
+                s->fmap[q] = lo;
+            }
+        }
+        s->fnnz = k;
+        s->f_on = 1;
+        if (k > need) need = k;
+    }
+    double *lu = realloc(s->lu, (size_t)need * bs * sizeof(double));
+    if (!lu) CM_FAIL(CM_ERR_NOMEM, "ilu: out of memory for %ld blocks", need);
+    s->lu = lu;
     return CM_OK;
 }
 
@@ -515,27 +634,36 @@ KERNEL void ilu0_factor(cm_linsolver *s, int nb, double sub)
     double *lu = s->lu, tmp[16 * 16];
     int *mark = s->mark;
     long pert = 0;
-    memcpy(lu, s->as, (size_t)s->nnzb * bs * sizeof(double));
+    /* the factor's pattern: A's own, or its own one (ilu_fpat_build) */
+    const int f = s->f_on;
+    const int *bptr = f ? s->fptr : s->bptr, *bcol = f ? s->fcol : s->bcol, *bdiag = f ? s->fdiag : s->bdiag;
+    if (f) {
+        memset(lu, 0, (size_t)s->fnnz * bs * sizeof(double));
+        for (long q = 0; q < s->nnzb; q++) memcpy(&lu[s->fmap[q] * bs], &s->as[q * bs], (size_t)bs * sizeof(double));
+    } else {
+        memcpy(lu, s->as, (size_t)s->nnzb * bs * sizeof(double));
+    }
     for (int i = 0; i < s->nbr; i++) {
-        for (int p = s->bptr[i]; p < s->bptr[i + 1]; p++) mark[s->bcol[p]] = p;
-        for (int p = s->bptr[i]; p < s->bdiag[i]; p++) {
-            int k = s->bcol[p];
+        for (int p = bptr[i]; p < bptr[i + 1]; p++) mark[bcol[p]] = p;
+        for (int p = bptr[i]; p < bdiag[i]; p++) {
+            int k = bcol[p];
             /* L_ik = A_ik inv(D_k) */
-            block_mul(&lu[(long)p * bs], &lu[(long)s->bdiag[k] * bs], tmp, nb);
+            block_mul(&lu[(long)p * bs], &lu[(long)bdiag[k] * bs], tmp, nb);
             memcpy(&lu[(long)p * bs], tmp, (size_t)bs * sizeof(double));
-            for (int q = s->bdiag[k] + 1; q < s->bptr[k + 1]; q++) {
-                int pos = mark[s->bcol[q]];
+            for (int q = bdiag[k] + 1; q < bptr[k + 1]; q++) {
+                int pos = mark[bcol[q]];
                 if (pos >= 0) block_mulsub(tmp, &lu[(long)q * bs], &lu[(long)pos * bs], nb);
             }
         }
-        pert += block_invert(&lu[(long)s->bdiag[i] * bs], nb, sub);
-        for (int p = s->bptr[i]; p < s->bptr[i + 1]; p++) mark[s->bcol[p]] = -1;
+        pert += block_invert(&lu[(long)bdiag[i] * bs], nb, sub);
+        for (int p = bptr[i]; p < bptr[i + 1]; p++) mark[bcol[p]] = -1;
     }
     s->perturbed = pert;
 }
 
-/* x = (LU)^-1 b, x may alias b */
-KERNEL void ilu0_apply(const cm_linsolver *s, const double *b, double *x, int nb)
+/* x = (LU)^-1 b on the factor's pattern, x may alias b */
+KERNEL void ilu0_sweeps(const cm_linsolver *s, const int *bptr, const int *bcol, const int *bdiag,
+                        const double *b, double *x, int nb)
 {
     const int bs = nb * nb;
     const double *lu = s->lu;
@@ -543,9 +671,9 @@ KERNEL void ilu0_apply(const cm_linsolver *s, const double *b, double *x, int nb
     for (int i = 0; i < s->nbr; i++) {
         UNROLL
         for (int e = 0; e < nb; e++) v[e] = b[i * nb + e];
-        for (int p = s->bptr[i]; p < s->bdiag[i]; p++) {
+        for (int p = bptr[i]; p < bdiag[i]; p++) {
             const double *l = &lu[(long)p * bs];
-            const double *xj = &x[s->bcol[p] * nb];
+            const double *xj = &x[bcol[p] * nb];
             UNROLL
             for (int e = 0; e < nb; e++)
                 UNROLL
@@ -557,15 +685,15 @@ KERNEL void ilu0_apply(const cm_linsolver *s, const double *b, double *x, int nb
     for (int i = s->nbr - 1; i >= 0; i--) {
         UNROLL
         for (int e = 0; e < nb; e++) v[e] = x[i * nb + e];
-        for (int p = s->bdiag[i] + 1; p < s->bptr[i + 1]; p++) {
+        for (int p = bdiag[i] + 1; p < bptr[i + 1]; p++) {
             const double *u = &lu[(long)p * bs];
-            const double *xj = &x[s->bcol[p] * nb];
+            const double *xj = &x[bcol[p] * nb];
             UNROLL
             for (int e = 0; e < nb; e++)
                 UNROLL
                 for (int f = 0; f < nb; f++) v[e] -= u[e * nb + f] * xj[f];
         }
-        const double *d = &lu[(long)s->bdiag[i] * bs];
+        const double *d = &lu[(long)bdiag[i] * bs];
         UNROLL
         for (int e = 0; e < nb; e++) {
             double t = 0;
@@ -573,6 +701,26 @@ KERNEL void ilu0_apply(const cm_linsolver *s, const double *b, double *x, int nb
             for (int f = 0; f < nb; f++) t += d[e * nb + f] * v[f];
             x[i * nb + e] = t;
         }
+    }
+}
+
+/* x = (LU)^-1 b, x may alias b; with the factor's own ordering through s->fbuf */
+KERNEL void ilu0_apply(const cm_linsolver *s, const double *b, double *x, int nb)
+{
+    if (!s->f_on) { ilu0_sweeps(s, s->bptr, s->bcol, s->bdiag, b, x, nb); return; }
+    if (!s->ford) { ilu0_sweeps(s, s->fptr, s->fcol, s->fdiag, b, x, nb); return; }
+    double *y = s->fbuf;
+    const int *perm = s->ford;
+    for (int I = 0; I < s->nbr; I++) {
+        const double *bi = &b[(long)perm[I] * nb];
+        UNROLL
+        for (int e = 0; e < nb; e++) y[I * nb + e] = bi[e];
+    }
+    ilu0_sweeps(s, s->fptr, s->fcol, s->fdiag, y, y, nb);
+    for (int I = 0; I < s->nbr; I++) {
+        double *xi = &x[(long)perm[I] * nb];
+        UNROLL
+        for (int e = 0; e < nb; e++) xi[e] = y[I * nb + e];
     }
 }
 
@@ -783,6 +931,7 @@ static int ilu_factor(cm_linsolver *s, const cm_sparse *a)
     for (int c = 0; c < n; c++)
         for (int k = a->colptr[c]; k < a->colptr[c + 1]; k++)
             s->as[s->slot2b[k]] = s->rs[a->rowind[k]] * a->val[k] * s->cs[c];
+    if (s->f_dirty) CM_TRY(ilu_fpat_build(s));
     double cond = 0;
     for (int attempt = 0; attempt < 2; attempt++) {
         prec_factor(s, attempt == 0 ? 1e-4 : 1.0);
@@ -1318,6 +1467,42 @@ int cm_linsolver_set_pressure_reuse(cm_linsolver *s, int max_reuse)
     if (max_reuse < 0) CM_FAIL(CM_ERR_INTERNAL, "linsolver: pressure reuse %d < 0", max_reuse);
     s->amg_reuse_max = max_reuse;
     s->amg_good = 0; /* the next set-up builds afresh */
+    return CM_OK;
+}
+
+int cm_linsolver_set_ilu_order(cm_linsolver *s, const int *perm, int nbr)
+{
+    free(s->ford);
+    s->ford = NULL;
+    s->nford = 0;
+    s->f_dirty = 1;
+    if (!perm) return CM_OK;
+    int *seen = calloc((size_t)(nbr > 0 ? nbr : 1), sizeof(int));
+    s->ford = malloc((size_t)(nbr > 0 ? nbr : 1) * sizeof(int));
+    if (!seen || !s->ford) { free(seen); free(s->ford); s->ford = NULL; CM_FAIL(CM_ERR_NOMEM, "linsolver: out of memory"); }
+    for (int i = 0; i < nbr; i++) {
+        if (perm[i] < 0 || perm[i] >= nbr || seen[perm[i]]++) {
+            free(seen); free(s->ford); s->ford = NULL;
+            CM_FAIL(CM_ERR_INTERNAL, "linsolver: ILU ordering is not a permutation of 0..%d (entry %d)", nbr - 1, i);
+        }
+        s->ford[i] = perm[i];
+    }
+    free(seen);
+    s->nford = nbr;
+    return CM_OK;
+}
+
+long cm_linsolver_ilu_blocks(const cm_linsolver *s)
+{
+    if (!s->nb_built || !s->ilu_ok) return 0;
+    return s->f_on ? s->fnnz : s->nnzb;
+}
+
+int cm_linsolver_set_ilu_fill(cm_linsolver *s, int level)
+{
+    if (level < 0 || level > 8) CM_FAIL(CM_ERR_INTERNAL, "linsolver: ILU fill level %d not in 0..8", level);
+    if (level != s->ffill) s->f_dirty = 1;
+    s->ffill = level;
     return CM_OK;
 }
 

@@ -183,6 +183,18 @@ int cm_linsolver_set_pressure_reuse(cm_linsolver *s, int max_reuse);
  * iterates change by rounding), 0 (the default) does not. CM_ERR_INTERNAL on another value.
  * Others accept and ignore it. */
 int cm_linsolver_set_gmres_keep(cm_linsolver *s, int keep);
+/* CM_LS_ILU_GMRES and CM_LS_CPR_AMG: the block ILU's own ordering and fill, from the next
+ * factorisation (the matrix, the CPR stage and GMRES keep the caller's numbering):
+ *   - perm (nbr = n / nb entries, a permutation: perm[new] = old block), NULL: natural; the
+ *     factor is computed and applied in that order of block rows and columns;
+ *   - level 0..8: block ILU(level), the pattern's fill by the symbolic level rule (Saad
+ *     2003, 10.3.3); 0 (default) = ILU(0) on the block pattern of A.
+ * Neither set: the earlier factorisation bit for bit. CM_ERR_INTERNAL on a bad argument (the
+ * permutation is checked: every block once). */
+int cm_linsolver_set_ilu_order(cm_linsolver *s, const int *perm, int nbr);
+int cm_linsolver_set_ilu_fill(cm_linsolver *s, int level);
+/* Blocks of the last successful block-ILU factorisation (its pattern, fill included); 0 before. */
+long cm_linsolver_ilu_blocks(const cm_linsolver *s);
 typedef enum { CM_CPR_P_AMG = 0, CM_CPR_P_LU = 1, CM_CPR_P_AUTO = 2 } cm_cpr_pressure;
 int cm_linsolver_set_pressure_solver(cm_linsolver *s, cm_cpr_pressure k);
 /* CM_LS_CPR_AMG: the decoupling weights w_i of the pressure stage, from the next

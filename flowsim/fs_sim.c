@@ -383,6 +383,42 @@ static int sim_create(const fs_model *m, int with_linear, fs_sim **out)
     return CM_OK;
 }
 
+/* Experiment: the block ILU's ordering (HBSIM_ILU_ORDER; cm_linsolver_set_ilu_order). */
+static const double *ord_key_a, *ord_key_b;
+static int ord_cmp(const void *x, const void *y)
+{
+    int i = *(const int *)x, j = *(const int *)y;
+    if (ord_key_a[i] != ord_key_a[j]) return ord_key_a[i] < ord_key_a[j] ? -1 : 1;
+    if (ord_key_b[i] != ord_key_b[j]) return ord_key_b[i] < ord_key_b[j] ? -1 : 1;
+    return i - j;
+}
+static int ls_ilu_order(fs_sim *s, int mode)
+{
+    if (mode <= 0) return CM_OK;
+    const int n = s->n;
+    const double *c = cm_mesh_centers(s->m->mesh);
+    int *perm = malloc((size_t)n * sizeof(int));
+    double *ka = malloc((size_t)n * sizeof(double)), *kb = malloc((size_t)n * sizeof(double));
+    if (!perm || !ka || !kb) { free(perm); free(ka); free(kb); CM_FAIL(CM_ERR_NOMEM, "out of memory"); }
+    for (int i = 0; i < n; i++) {
+        perm[i] = i;
+        double x = c[3 * i], z = c[3 * i + 2];
+        switch (mode) {
+        case 1: ka[i] = z; kb[i] = -x; break;
+        case 2: ka[i] = -x; kb[i] = z; break;
+        case 3: ka[i] = x; kb[i] = z; break;
+        case 4: ka[i] = -s->sec[i].p_g; kb[i] = 0; break;
+        case 5: ka[i] = -z; kb[i] = x; break;
+        default: ka[i] = z; kb[i] = x; break;
+        }
+    }
+    ord_key_a = ka; ord_key_b = kb;
+    qsort(perm, (size_t)n, sizeof(int), ord_cmp);
+    int rc = cm_linsolver_set_ilu_order(s->ls, perm, n);
+    free(perm); free(ka); free(kb);
+    return rc;
+}
+
 /* The linear solver for s->J with the model's settings (build_matrix, fs_sim_reset). */
 static int make_solver(fs_sim *s)
 {
@@ -398,7 +434,10 @@ static int make_solver(fs_sim *s)
     CM_TRY(cm_linsolver_set_pressure_weights(s->ls, s->m->cpr_weights));
     CM_TRY(cm_linsolver_set_pressure_sweeps(s->ls, s->m->amg_sweeps));
     CM_TRY(cm_linsolver_set_iter(s->ls, 0, 0, 90)); /* build_matrix says why 90 */
-    return cm_linsolver_set_block(s->ls, s->neq);
+    CM_TRY(cm_linsolver_set_block(s->ls, s->neq));
+    if (getenv("HBSIM_ILU_FILL")) CM_TRY(cm_linsolver_set_ilu_fill(s->ls, atoi(getenv("HBSIM_ILU_FILL"))));
+    int mode = getenv("HBSIM_ILU_ORDER") ? atoi(getenv("HBSIM_ILU_ORDER")) : 0;
+    return mode != 4 ? ls_ilu_order(s, mode) : CM_OK;
 }
 
 int fs_sim_reset(fs_sim *s, const fs_sim *p)
@@ -1299,6 +1338,7 @@ static int newton(fs_sim *s, int limit, int *iters, int *conv, double *norm_out)
          * on 3D-like meshes now kept across steps (amg_across, fs_sim_create) */
         int rc = s->amg_across ? CM_OK : cm_linsolver_set_pressure_reuse(s->ls, s->amg_reuse);
         if (rc) return rc;
+        if (getenv("HBSIM_ILU_ORDER") && atoi(getenv("HBSIM_ILU_ORDER")) == 4) CM_TRY(ls_ilu_order(s, 4));
     }
     for (int it = 0; it <= limit; it++) {
         residual(s);

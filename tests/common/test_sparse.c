@@ -821,3 +821,111 @@ TEST(sparse_iterative_nonfinite_entry_keeps_last_factorisation)
             free(xs); free(b); free(x);
         }
 }
+
+/* A random permutation of 0..n-1 (Fisher-Yates on urand). */
+static void rand_perm(int *p, int n, unsigned seed)
+{
+    unsigned st = seed;
+    for (int i = 0; i < n; i++) p[i] = i;
+    for (int i = n - 1; i > 0; i--) {
+        int j = (int)(urand(&st) * (i + 1));
+        if (j > i) j = i;
+        int t = p[i]; p[i] = p[j]; p[j] = t;
+    }
+}
+
+/* Block ILU(k) with its own ordering (cm_linsolver_set_ilu_fill / _order), against exact
+ * answers. On 3 x 3 blocks (9 block rows) a fill path has at most 8 rows, so ILU(8) keeps
+ * every fill entry in any ordering: it is the complete block LU, the preconditioner is
+ * A^-1 and one GMRES iteration reaches the 1e-12 residual (round-off ~1e-15), for the
+ * ILU-GMRES and the CPR kinds, natural and permuted; the solution equals KLU's to 1e-10
+ * (the scaled system's condition times round-off). ILU(0) is not exact there (the
+ * 5-point block pattern fills in), so the same one-iteration solve fails. */
+TEST(sparse_ilu_complete_fill_is_exact_lu)
+{
+    const cm_ls_kind kinds[2] = {CM_LS_ILU_GMRES, CM_LS_CPR_AMG};
+    cm_sparse *A = flow_like(3, 3, 1e-3);
+    const int n = cm_sparse_n(A), nbr = n / 3;
+    double *xs = malloc(sizeof(double) * n), *b = malloc(sizeof(double) * n), *x = malloc(sizeof(double) * n);
+    double *xd = malloc(sizeof(double) * n);
+    int perm[9];
+    flow_like_rhs(A, xs, b);
+    cm_linsolver *kd = NULL;
+    CHECK_INT(cm_linsolver_create(CM_LS_KLU, A, &kd), CM_OK);
+    CHECK_INT(cm_linsolver_factor(kd, A), CM_OK);
+    CHECK_INT(cm_linsolver_solve(kd, b, xd), CM_OK);
+    for (int kk = 0; kk < 2; kk++)
+        for (int pass = 0; pass < 3; pass++) {
+            cm_linsolver *ls = NULL;
+            CHECK_INT(cm_linsolver_create(kinds[kk], A, &ls), CM_OK);
+            CHECK_INT(cm_linsolver_set_block(ls, 3), CM_OK);
+            CHECK_INT(cm_linsolver_set_pressure_weights(ls, CM_CPR_W_TRUE), CM_OK);
+            CHECK_INT(cm_linsolver_set_iter(ls, 1e-12, 1, 1), CM_OK);
+            CHECK_INT(cm_linsolver_set_ilu_fill(ls, pass == 2 ? 0 : 8), CM_OK);
+            rand_perm(perm, nbr, 77u + (unsigned)pass);
+            CHECK_INT(cm_linsolver_set_ilu_order(ls, pass == 0 ? NULL : perm, nbr), CM_OK);
+            CHECK_INT(cm_linsolver_factor(ls, A), CM_OK);
+            int rc = cm_linsolver_solve(ls, b, x);
+            double res = 1;
+            int it1 = 0;
+            cm_linsolver_stats(ls, &it1, &res, NULL);
+            t_info("%s, ILU(%d)%s: relative residual %.2e after one iteration, difference to KLU %.2e",
+                   cm_ls_kind_name(kinds[kk]), pass == 2 ? 0 : 8, pass ? " permuted" : "", res, block_err(x, xd, n));
+            if (pass < 2) {
+                CHECK_MSG(rc == CM_OK, "%s", cm_error_msg());
+                CHECK(res <= 1e-12);
+                CHECK_ABS(block_err(x, xd, n), 0.0, 1e-10);
+            } else {
+                CHECK_INT(rc, CM_NOT_CONVERGED);
+                CHECK(res > 1e-12);
+            }
+            cm_linsolver_free(ls);
+        }
+    cm_linsolver_free(kd);
+    cm_sparse_free(A);
+    free(xs); free(b); free(x); free(xd);
+}
+
+/* ILU(1) of a 5-point block stencil in natural order adds the two diagonals i + nx - 1 and
+ * i - nx + 1 (row i eliminating its west and south neighbours: 2 (nx - 1)(ny - 1) fill
+ * blocks, the classical 7-point ILU); a reordering keeps ILU(0) on A's own blocks. The
+ * filled and the permuted factors precondition GMRES to the exact solution (1e-6 relative,
+ * at 1e-10 residual, as the ILU(0) tests); a non-permutation and a level outside 0..8 are
+ * refused. */
+TEST(sparse_ilu_fill_pattern_and_order)
+{
+    const int nx = 30;
+    cm_sparse *A;
+    double *xs, *b, *x;
+    cm_linsolver *ls = flow_like_case(CM_LS_ILU_GMRES, nx, &A, &xs, &b, &x);
+    const int n = cm_sparse_n(A), nbr = n / 3;
+    const long blocks5 = (long)nbr + 4L * nx * (nx - 1);
+    int *perm = malloc(sizeof(int) * nbr);
+    rand_perm(perm, nbr, 4242u);
+    for (int pass = 0; pass < 4; pass++) {
+        const int level = pass % 2;
+        CHECK_INT(cm_linsolver_set_ilu_fill(ls, level), CM_OK);
+        CHECK_INT(cm_linsolver_set_ilu_order(ls, pass < 2 ? NULL : perm, nbr), CM_OK);
+        CHECK_INT(cm_linsolver_set_iter(ls, 1e-10, 2000, 90), CM_OK);
+        CHECK_INT(cm_linsolver_factor(ls, A), CM_OK);
+        int rc = cm_linsolver_solve(ls, b, x);
+        CHECK_MSG(rc == CM_OK, "pass %d: %s", pass, cm_error_msg());
+        int it = 0;
+        double res = 1;
+        cm_linsolver_stats(ls, &it, &res, NULL);
+        t_info("ILU(%d)%s: %ld blocks, %d iterations, relative residual %.2e, error %.2e", level,
+               pass < 2 ? "" : " permuted", cm_linsolver_ilu_blocks(ls), it, res, block_err(x, xs, n));
+        if (pass == 0 || pass == 2) CHECK(cm_linsolver_ilu_blocks(ls) == blocks5);
+        if (pass == 1) CHECK(cm_linsolver_ilu_blocks(ls) == blocks5 + 2L * (nx - 1) * (nx - 1));
+        CHECK(res <= 1e-10);
+        CHECK_ABS(block_err(x, xs, n), 0.0, 1e-6);
+    }
+    cm_error_clear();
+    perm[1] = perm[0];
+    CHECK_INT(cm_linsolver_set_ilu_order(ls, perm, nbr), CM_ERR_INTERNAL);
+    CHECK_INT(cm_linsolver_set_ilu_fill(ls, 9), CM_ERR_INTERNAL);
+    CHECK_INT(cm_linsolver_set_ilu_fill(ls, -1), CM_ERR_INTERNAL);
+    cm_linsolver_free(ls);
+    cm_sparse_free(A);
+    free(xs); free(b); free(x); free(perm);
+}
