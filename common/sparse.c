@@ -113,6 +113,10 @@ struct cm_linsolver {
     int *fptr, *fcol, *fdiag, *fiperm;
     long fnnz;
     long *fmap;               /* block q of as -> its block in lu */
+    long *fzero, nfz;         /* the fill blocks of lu (not blocks of A) */
+    int luf_want, luf_on;     /* cm_linsolver_set_ilu_single: the factors applied in single precision */
+    float *luf;               /* lu rounded to float (its size: luf_cap values) */
+    long luf_cap;
     double *fbuf;             /* the permuted vector of ilu0_apply */
 };
 
@@ -311,12 +315,12 @@ static void ilu_free_struct(cm_linsolver *s)
     free(s->amg_pcol);
     s->amg_pcol = NULL;
     s->amg_good = 0;
-    free(s->fptr); free(s->fcol); free(s->fdiag); free(s->fiperm); free(s->fmap); free(s->fbuf);
+    free(s->fptr); free(s->fcol); free(s->fdiag); free(s->fiperm); free(s->fmap); free(s->fbuf); free(s->fzero);
     s->fptr = s->fcol = s->fdiag = s->fiperm = NULL;
-    s->fmap = NULL;
+    s->fmap = s->fzero = NULL;
     s->fbuf = NULL;
     s->f_on = 0;
-    s->fnnz = 0;
+    s->fnnz = s->nfz = 0;
 }
 
 static void krylov_z_free(cm_linsolver *s)
@@ -332,6 +336,10 @@ static void ilu_free(cm_linsolver *s)
     ilu_free_struct(s);
     free(s->ford);
     s->ford = NULL;
+    free(s->luf);
+    s->luf = NULL;
+    s->luf_cap = 0;
+    s->luf_on = 0;
     free(s->pidx); free(s->pdx);
     s->pidx = NULL;
     s->pdx = NULL;
@@ -415,10 +423,11 @@ static int ilu_build(cm_linsolver *s, const cm_sparse *a)
 static int ilu_fpat_build(cm_linsolver *s)
 {
     const int nbr = s->nbr, bs = s->nb_built * s->nb_built, p = s->ffill;
-    free(s->fptr); free(s->fcol); free(s->fdiag); free(s->fiperm); free(s->fmap); free(s->fbuf);
+    free(s->fptr); free(s->fcol); free(s->fdiag); free(s->fiperm); free(s->fmap); free(s->fbuf); free(s->fzero);
     s->fptr = s->fcol = s->fdiag = s->fiperm = NULL;
-    s->fmap = NULL;
+    s->fmap = s->fzero = NULL;
     s->fbuf = NULL;
+    s->nfz = 0;
     s->f_on = 0;
     s->f_dirty = 0;
     long need = s->nnzb;
@@ -498,6 +507,13 @@ static int ilu_fpat_build(cm_linsolver *s)
                 s->fmap[q] = lo;
             }
         }
+        /* the fill blocks: the factor's blocks no block of A lands on */
+        unsigned char *hit = calloc((size_t)(k > 0 ? k : 1), 1);
+        s->fzero = malloc((size_t)(k - s->nnzb > 0 ? k - s->nnzb : 1) * sizeof(long));
+        if (!hit || !s->fzero) { free(hit); CM_FAIL(CM_ERR_NOMEM, "ilu: out of memory for the factor's pattern"); }
+        for (long q = 0; q < s->nnzb; q++) hit[s->fmap[q]] = 1;
+        for (long q = 0; q < k; q++) if (!hit[q]) s->fzero[s->nfz++] = q;
+        free(hit);
         s->fnnz = k;
         s->f_on = 1;
         if (k > need) need = k;
@@ -637,8 +653,8 @@ KERNEL void ilu0_factor(cm_linsolver *s, int nb, double sub)
     /* the factor's pattern: A's own, or its own one (ilu_fpat_build) */
     const int f = s->f_on;
     const int *bptr = f ? s->fptr : s->bptr, *bcol = f ? s->fcol : s->bcol, *bdiag = f ? s->fdiag : s->bdiag;
-    if (f) {
-        memset(lu, 0, (size_t)s->fnnz * bs * sizeof(double));
+    if (f) { /* A's blocks into their places, the fill blocks zero */
+        for (long q = 0; q < s->nfz; q++) memset(&lu[s->fzero[q] * bs], 0, (size_t)bs * sizeof(double));
         for (long q = 0; q < s->nnzb; q++) memcpy(&lu[s->fmap[q] * bs], &s->as[q * bs], (size_t)bs * sizeof(double));
     } else {
         memcpy(lu, s->as, (size_t)s->nnzb * bs * sizeof(double));
@@ -704,9 +720,63 @@ KERNEL void ilu0_sweeps(const cm_linsolver *s, const int *bptr, const int *bcol,
     }
 }
 
+/* the same with the factors in single precision (s->luf, cm_linsolver_set_ilu_single) */
+KERNEL void ilu0_sweeps_f(const cm_linsolver *s, const int *bptr, const int *bcol, const int *bdiag,
+                        const double *b, double *x, int nb)
+{
+    const int bs = nb * nb;
+    const float *lu = s->luf;
+    double v[16];
+    for (int i = 0; i < s->nbr; i++) {
+        UNROLL
+        for (int e = 0; e < nb; e++) v[e] = b[i * nb + e];
+        for (int p = bptr[i]; p < bdiag[i]; p++) {
+            const float *l = &lu[(long)p * bs];
+            const double *xj = &x[bcol[p] * nb];
+            UNROLL
+            for (int e = 0; e < nb; e++)
+                UNROLL
+                for (int f = 0; f < nb; f++) v[e] -= l[e * nb + f] * xj[f];
+        }
+        UNROLL
+        for (int e = 0; e < nb; e++) x[i * nb + e] = v[e];
+    }
+    for (int i = s->nbr - 1; i >= 0; i--) {
+        UNROLL
+        for (int e = 0; e < nb; e++) v[e] = x[i * nb + e];
+        for (int p = bdiag[i] + 1; p < bptr[i + 1]; p++) {
+            const float *u = &lu[(long)p * bs];
+            const double *xj = &x[bcol[p] * nb];
+            UNROLL
+            for (int e = 0; e < nb; e++)
+                UNROLL
+                for (int f = 0; f < nb; f++) v[e] -= u[e * nb + f] * xj[f];
+        }
+        const float *d = &lu[(long)bdiag[i] * bs];
+        UNROLL
+        for (int e = 0; e < nb; e++) {
+            double t = 0;
+            UNROLL
+            for (int f = 0; f < nb; f++) t += d[e * nb + f] * v[f];
+            x[i * nb + e] = t;
+        }
+    }
+}
+
 /* x = (LU)^-1 b, x may alias b; with the factor's own ordering through s->fbuf */
 KERNEL void ilu0_apply(const cm_linsolver *s, const double *b, double *x, int nb)
 {
+    if (s->luf_on) {
+        if (!s->f_on) ilu0_sweeps_f(s, s->bptr, s->bcol, s->bdiag, b, x, nb);
+        else if (!s->ford) ilu0_sweeps_f(s, s->fptr, s->fcol, s->fdiag, b, x, nb);
+        else {
+            double *y = s->fbuf;
+            for (int I = 0; I < s->nbr; I++) for (int e = 0; e < nb; e++) y[I * nb + e] = b[(long)s->ford[I] * nb + e];
+            ilu0_sweeps_f(s, s->fptr, s->fcol, s->fdiag, y, y, nb);
+            for (int I = 0; I < s->nbr; I++) for (int e = 0; e < nb; e++) x[(long)s->ford[I] * nb + e] = y[I * nb + e];
+        }
+        return;
+    }
     if (!s->f_on) { ilu0_sweeps(s, s->bptr, s->bcol, s->bdiag, b, x, nb); return; }
     if (!s->ford) { ilu0_sweeps(s, s->fptr, s->fcol, s->fdiag, b, x, nb); return; }
     double *y = s->fbuf;
@@ -905,6 +975,24 @@ static int ilu_scan(cm_linsolver *s, const cm_sparse *a)
     return CM_OK;
 }
 
+/* The factors rounded to single precision when asked for (cm_linsolver_set_ilu_single): the
+ * sweeps then read half the bytes; they accumulate in double. */
+static int ilu_single(cm_linsolver *s)
+{
+    s->luf_on = 0;
+    if (!s->luf_want) return CM_OK;
+    const long m = (s->f_on ? s->fnnz : s->nnzb) * s->nb_built * s->nb_built;
+    if (m > s->luf_cap) {
+        float *f = realloc(s->luf, (size_t)m * sizeof(float));
+        if (!f) CM_FAIL(CM_ERR_NOMEM, "ilu: out of memory for the single-precision factors");
+        s->luf = f;
+        s->luf_cap = m;
+    }
+    for (long k = 0; k < m; k++) s->luf[k] = (float)s->lu[k];
+    s->luf_on = 1;
+    return CM_OK;
+}
+
 /* The scaled matrix and its block ILU(0), after ilu_scan. */
 static int ilu_factor(cm_linsolver *s, const cm_sparse *a)
 {
@@ -935,6 +1023,7 @@ static int ilu_factor(cm_linsolver *s, const cm_sparse *a)
     double cond = 0;
     for (int attempt = 0; attempt < 2; attempt++) {
         prec_factor(s, attempt == 0 ? 1e-4 : 1.0);
+        CM_TRY(ilu_single(s));
         for (int i = 0; i < n; i++) s->t[i] = 1;
         prec_apply(s, s->t, s->t);
         cond = 0;
@@ -1489,6 +1578,13 @@ int cm_linsolver_set_ilu_order(cm_linsolver *s, const int *perm, int nbr)
     }
     free(seen);
     s->nford = nbr;
+    return CM_OK;
+}
+
+int cm_linsolver_set_ilu_single(cm_linsolver *s, int single)
+{
+    if (single != 0 && single != 1) CM_FAIL(CM_ERR_INTERNAL, "linsolver: ilu single %d not 0 or 1", single);
+    s->luf_want = single;
     return CM_OK;
 }
 

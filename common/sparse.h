@@ -193,6 +193,11 @@ int cm_linsolver_set_gmres_keep(cm_linsolver *s, int keep);
  * permutation is checked: every block once). */
 int cm_linsolver_set_ilu_order(cm_linsolver *s, const int *perm, int nbr);
 int cm_linsolver_set_ilu_fill(cm_linsolver *s, int level);
+/* CM_LS_ILU_GMRES and CM_LS_CPR_AMG: single = 1 applies the block-ILU factors rounded to
+ * single precision (factored in double; the sweeps accumulate in double), from the next
+ * factorisation: half the bytes a preconditioner application reads. GMRES, its operator and
+ * its true-residual test stay in double, so only the preconditioner changes. 0 (default). */
+int cm_linsolver_set_ilu_single(cm_linsolver *s, int single);
 /* Blocks of the last successful block-ILU factorisation (its pattern, fill included); 0 before. */
 long cm_linsolver_ilu_blocks(const cm_linsolver *s);
 typedef enum { CM_CPR_P_AMG = 0, CM_CPR_P_LU = 1, CM_CPR_P_AUTO = 2 } cm_cpr_pressure;

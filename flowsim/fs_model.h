@@ -25,7 +25,8 @@
  *   [solver]    newton_max, tol_rel, balance_tol_rel, linear = auto|klu|umfpack|ilu_gmres|cpr_amg,
  *               cpr_pressure = auto|amg|lu (the CPR pressure-stage solver, common/sparse.h),
  *               cpr_weights = quasi|true (its decoupling weights), amg_sweeps (its AMG
- *               V-cycle's Gauss-Seidel sweeps before and after, 1-8), dt_grow,
+ *               V-cycle's Gauss-Seidel sweeps before and after, 1-8), ilu_fill (the
+ *               block ILU's fill level, 0-8, or -1 = auto: 1 on 2D-like meshes), dt_grow,
  *               dt_cut, iter_grow, max_cuts, ds_max, dt_max_k, dp_max_rel
  *   [output]    times_s | times_d, every_steps
  *   [monitor L] cell_xyz_m or cell
@@ -171,6 +172,7 @@ typedef struct fs_model {
     cm_cpr_pressure cpr_pressure;
     cm_cpr_weights cpr_weights;
     int amg_sweeps;
+    int ilu_fill;            /* block-ILU fill level of the iterative solvers; -1 = auto (fs_sim.c) */
     double dt_grow, dt_cut;
     int iter_grow, max_cuts;
     double ds_max, dt_max_k, dp_max_rel;

@@ -383,42 +383,6 @@ static int sim_create(const fs_model *m, int with_linear, fs_sim **out)
     return CM_OK;
 }
 
-/* Experiment: the block ILU's ordering (HBSIM_ILU_ORDER; cm_linsolver_set_ilu_order). */
-static const double *ord_key_a, *ord_key_b;
-static int ord_cmp(const void *x, const void *y)
-{
-    int i = *(const int *)x, j = *(const int *)y;
-    if (ord_key_a[i] != ord_key_a[j]) return ord_key_a[i] < ord_key_a[j] ? -1 : 1;
-    if (ord_key_b[i] != ord_key_b[j]) return ord_key_b[i] < ord_key_b[j] ? -1 : 1;
-    return i - j;
-}
-static int ls_ilu_order(fs_sim *s, int mode)
-{
-    if (mode <= 0) return CM_OK;
-    const int n = s->n;
-    const double *c = cm_mesh_centers(s->m->mesh);
-    int *perm = malloc((size_t)n * sizeof(int));
-    double *ka = malloc((size_t)n * sizeof(double)), *kb = malloc((size_t)n * sizeof(double));
-    if (!perm || !ka || !kb) { free(perm); free(ka); free(kb); CM_FAIL(CM_ERR_NOMEM, "out of memory"); }
-    for (int i = 0; i < n; i++) {
-        perm[i] = i;
-        double x = c[3 * i], z = c[3 * i + 2];
-        switch (mode) {
-        case 1: ka[i] = z; kb[i] = -x; break;
-        case 2: ka[i] = -x; kb[i] = z; break;
-        case 3: ka[i] = x; kb[i] = z; break;
-        case 4: ka[i] = -s->sec[i].p_g; kb[i] = 0; break;
-        case 5: ka[i] = -z; kb[i] = x; break;
-        default: ka[i] = z; kb[i] = x; break;
-        }
-    }
-    ord_key_a = ka; ord_key_b = kb;
-    qsort(perm, (size_t)n, sizeof(int), ord_cmp);
-    int rc = cm_linsolver_set_ilu_order(s->ls, perm, n);
-    free(perm); free(ka); free(kb);
-    return rc;
-}
-
 /* The linear solver for s->J with the model's settings (build_matrix, fs_sim_reset). */
 static int make_solver(fs_sim *s)
 {
@@ -435,9 +399,17 @@ static int make_solver(fs_sim *s)
     CM_TRY(cm_linsolver_set_pressure_sweeps(s->ls, s->m->amg_sweeps));
     CM_TRY(cm_linsolver_set_iter(s->ls, 0, 0, 90)); /* build_matrix says why 90 */
     CM_TRY(cm_linsolver_set_block(s->ls, s->neq));
-    if (getenv("HBSIM_ILU_FILL")) CM_TRY(cm_linsolver_set_ilu_fill(s->ls, atoi(getenv("HBSIM_ILU_FILL"))));
-    int mode = getenv("HBSIM_ILU_ORDER") ? atoi(getenv("HBSIM_ILU_ORDER")) : 0;
-    return mode != 4 ? ls_ilu_order(s, mode) : CM_OK;
+    /* The block ILU (CPR's second stage) with level-1 fill on 2D-like meshes (at most 2.5
+     * connections a cell, the AMG reuse's rule): the 7-point ILU of a 5-point stencil.
+     * cases/field-class3-rz.ini days 730-760 (restarted from the 2-year state): GMRES 41.4
+     * -> 21.8 iterations a solve, 3.43 -> 2.53 s user CPU; level 2 19.1 a solve for the
+     * same CPU, level 3 15.0 and 3.24 s; other cell orderings (z fastest, r reversed, by
+     * pressure) within 3 % of the natural one at level 0, z fastest 27.4 at level 1. On
+     * bench-3d-30 level 1 saves 10 % of the iterations for a third more linear-solve time:
+     * 3D-like meshes keep ILU(0). docs/physics-flow.md 3.3 (session 10). */
+    const int fill = s->m->ilu_fill >= 0 ? s->m->ilu_fill : (double)s->n_conn > 2.5 * s->n ? 0 : 1;
+    if (getenv("HBSIM_ILU_SINGLE")) CM_TRY(cm_linsolver_set_ilu_single(s->ls, atoi(getenv("HBSIM_ILU_SINGLE"))));
+    return cm_linsolver_set_ilu_fill(s->ls, fill);
 }
 
 int fs_sim_reset(fs_sim *s, const fs_sim *p)
@@ -1338,7 +1310,6 @@ static int newton(fs_sim *s, int limit, int *iters, int *conv, double *norm_out)
          * on 3D-like meshes now kept across steps (amg_across, fs_sim_create) */
         int rc = s->amg_across ? CM_OK : cm_linsolver_set_pressure_reuse(s->ls, s->amg_reuse);
         if (rc) return rc;
-        if (getenv("HBSIM_ILU_ORDER") && atoi(getenv("HBSIM_ILU_ORDER")) == 4) CM_TRY(ls_ilu_order(s, 4));
     }
     for (int it = 0; it <= limit; it++) {
         residual(s);
