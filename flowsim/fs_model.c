@@ -697,6 +697,9 @@ int fs_model_from_scene(const cm_scene *sc, fs_model **out)
     /* the block ILU's fill level (common/sparse.h; -1: fs_sim.c's rule by the mesh) */
     TRY(cm_get_int_opt(so, "ilu_fill", -1, 8, -1, &v));
     m->ilu_fill = (int)v;
+    /* its factors in single precision: 0 no, 1 yes, -1 auto (fs_sim.c) */
+    TRY(cm_get_int_opt(so, "ilu_single", -1, 1, -1, &v));
+    m->ilu_single = (int)v;
     TRY(cm_get_double_opt(so, "dt_grow", &(cm_range){1, 10, 0, 0}, 2.0, &m->dt_grow));
     TRY(cm_get_double_opt(so, "dt_cut", &(cm_range){0.01, 1, 0, 1}, 0.25, &m->dt_cut));
     TRY(cm_get_int_opt(so, "iter_grow", 1, 100, 4, &v));

@@ -26,7 +26,8 @@
  *               cpr_pressure = auto|amg|lu (the CPR pressure-stage solver, common/sparse.h),
  *               cpr_weights = quasi|true (its decoupling weights), amg_sweeps (its AMG
  *               V-cycle's Gauss-Seidel sweeps before and after, 1-8), ilu_fill (the
- *               block ILU's fill level, 0-8, or -1 = auto: 1 on 2D-like meshes), dt_grow,
+ *               block ILU's fill level, 0-8, or -1 = auto: 1 on 2D-like meshes), ilu_single
+ *               (its factors in single precision: 0, 1, or -1 = auto: on 2D-like meshes), dt_grow,
  *               dt_cut, iter_grow, max_cuts, ds_max, dt_max_k, dp_max_rel
  *   [output]    times_s | times_d, every_steps
  *   [monitor L] cell_xyz_m or cell
@@ -173,6 +174,7 @@ typedef struct fs_model {
     cm_cpr_weights cpr_weights;
     int amg_sweeps;
     int ilu_fill;            /* block-ILU fill level of the iterative solvers; -1 = auto (fs_sim.c) */
+    int ilu_single;          /* its factors applied in single precision: 0, 1, -1 = auto (fs_sim.c) */
     double dt_grow, dt_cut;
     int iter_grow, max_cuts;
     double ds_max, dt_max_k, dp_max_rel;

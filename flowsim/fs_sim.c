@@ -407,8 +407,13 @@ static int make_solver(fs_sim *s)
      * pressure) within 3 % of the natural one at level 0, z fastest 27.4 at level 1. On
      * bench-3d-30 level 1 saves 10 % of the iterations for a third more linear-solve time:
      * 3D-like meshes keep ILU(0). docs/physics-flow.md 3.3 (session 10). */
-    const int fill = s->m->ilu_fill >= 0 ? s->m->ilu_fill : (double)s->n_conn > 2.5 * s->n ? 0 : 1;
-    if (getenv("HBSIM_ILU_SINGLE")) CM_TRY(cm_linsolver_set_ilu_single(s->ls, atoi(getenv("HBSIM_ILU_SINGLE"))));
+    const int like3d = (double)s->n_conn > 2.5 * s->n;
+    const int fill = s->m->ilu_fill >= 0 ? s->m->ilu_fill : like3d ? 0 : 1;
+    /* ... and its factors applied in single precision there (ilu_single = -1, auto): the same
+     * window 2.15-2.35 -> 2.07-2.10 s user CPU, three runs each; the 2-year run 132.3 ->
+     * 117.7 s side by side (docs/physics-flow.md 3.3) */
+    const int single = s->m->ilu_single >= 0 ? s->m->ilu_single : !like3d;
+    CM_TRY(cm_linsolver_set_ilu_single(s->ls, single));
     return cm_linsolver_set_ilu_fill(s->ls, fill);
 }
 
