@@ -677,121 +677,78 @@ KERNEL void ilu0_factor(cm_linsolver *s, int nb, double sub)
     s->perturbed = pert;
 }
 
-/* x = (LU)^-1 b on the factor's pattern, x may alias b */
-KERNEL void ilu0_sweeps(const cm_linsolver *s, const int *bptr, const int *bcol, const int *bdiag,
-                        const double *b, double *x, int nb)
-{
-    const int bs = nb * nb;
-    const double *lu = s->lu;
-    double v[16];
-    for (int i = 0; i < s->nbr; i++) {
-        UNROLL
-        for (int e = 0; e < nb; e++) v[e] = b[i * nb + e];
-        for (int p = bptr[i]; p < bdiag[i]; p++) {
-            const double *l = &lu[(long)p * bs];
-            const double *xj = &x[bcol[p] * nb];
-            UNROLL
-            for (int e = 0; e < nb; e++)
-                UNROLL
-                for (int f = 0; f < nb; f++) v[e] -= l[e * nb + f] * xj[f];
-        }
-        UNROLL
-        for (int e = 0; e < nb; e++) x[i * nb + e] = v[e];
+/* x = (LU)^-1 b on the factor's pattern, x may alias b; the factors as T (double: s->lu;
+ * float: s->luf, cm_linsolver_set_ilu_single), the sums in double */
+#define ILU_SWEEPS(NAME, T, LU)                                                                   \
+    KERNEL void NAME(const cm_linsolver *s, const int *bptr, const int *bcol, const int *bdiag,    \
+                     const double *b, double *x, int nb)                                           \
+    {                                                                                              \
+        const int bs = nb * nb;                                                                    \
+        const T *lu = s->LU;                                                                       \
+        double v[16];                                                                              \
+        for (int i = 0; i < s->nbr; i++) {                                                         \
+            UNROLL                                                                                 \
+            for (int e = 0; e < nb; e++) v[e] = b[i * nb + e];                                     \
+            for (int p = bptr[i]; p < bdiag[i]; p++) {                                             \
+                const T *l = &lu[(long)p * bs];                                                    \
+                const double *xj = &x[bcol[p] * nb];                                               \
+                UNROLL                                                                             \
+                for (int e = 0; e < nb; e++)                                                       \
+                    UNROLL                                                                         \
+                    for (int f = 0; f < nb; f++) v[e] -= l[e * nb + f] * xj[f];                    \
+            }                                                                                      \
+            UNROLL                                                                                 \
+            for (int e = 0; e < nb; e++) x[i * nb + e] = v[e];                                     \
+        }                                                                                          \
+        for (int i = s->nbr - 1; i >= 0; i--) {                                                    \
+            UNROLL                                                                                 \
+            for (int e = 0; e < nb; e++) v[e] = x[i * nb + e];                                     \
+            for (int p = bdiag[i] + 1; p < bptr[i + 1]; p++) {                                     \
+                const T *u = &lu[(long)p * bs];                                                    \
+                const double *xj = &x[bcol[p] * nb];                                               \
+                UNROLL                                                                             \
+                for (int e = 0; e < nb; e++)                                                       \
+                    UNROLL                                                                         \
+                    for (int f = 0; f < nb; f++) v[e] -= u[e * nb + f] * xj[f];                    \
+            }                                                                                      \
+            const T *d = &lu[(long)bdiag[i] * bs];                                                 \
+            UNROLL                                                                                 \
+            for (int e = 0; e < nb; e++) {                                                         \
+                double t = 0;                                                                      \
+                UNROLL                                                                             \
+                for (int f = 0; f < nb; f++) t += d[e * nb + f] * v[f];                            \
+                x[i * nb + e] = t;                                                                 \
+            }                                                                                      \
+        }                                                                                          \
     }
-    for (int i = s->nbr - 1; i >= 0; i--) {
-        UNROLL
-        for (int e = 0; e < nb; e++) v[e] = x[i * nb + e];
-        for (int p = bdiag[i] + 1; p < bptr[i + 1]; p++) {
-            const double *u = &lu[(long)p * bs];
-            const double *xj = &x[bcol[p] * nb];
-            UNROLL
-            for (int e = 0; e < nb; e++)
-                UNROLL
-                for (int f = 0; f < nb; f++) v[e] -= u[e * nb + f] * xj[f];
-        }
-        const double *d = &lu[(long)bdiag[i] * bs];
-        UNROLL
-        for (int e = 0; e < nb; e++) {
-            double t = 0;
-            UNROLL
-            for (int f = 0; f < nb; f++) t += d[e * nb + f] * v[f];
-            x[i * nb + e] = t;
-        }
-    }
-}
+ILU_SWEEPS(ilu0_sweeps, double, lu)
+ILU_SWEEPS(ilu0_sweeps_f, float, luf)
+#undef ILU_SWEEPS
 
-/* the same with the factors in single precision (s->luf, cm_linsolver_set_ilu_single) */
-KERNEL void ilu0_sweeps_f(const cm_linsolver *s, const int *bptr, const int *bcol, const int *bdiag,
-                        const double *b, double *x, int nb)
-{
-    const int bs = nb * nb;
-    const float *lu = s->luf;
-    double v[16];
-    for (int i = 0; i < s->nbr; i++) {
-        UNROLL
-        for (int e = 0; e < nb; e++) v[e] = b[i * nb + e];
-        for (int p = bptr[i]; p < bdiag[i]; p++) {
-            const float *l = &lu[(long)p * bs];
-            const double *xj = &x[bcol[p] * nb];
-            UNROLL
-            for (int e = 0; e < nb; e++)
-                UNROLL
-                for (int f = 0; f < nb; f++) v[e] -= l[e * nb + f] * xj[f];
-        }
-        UNROLL
-        for (int e = 0; e < nb; e++) x[i * nb + e] = v[e];
-    }
-    for (int i = s->nbr - 1; i >= 0; i--) {
-        UNROLL
-        for (int e = 0; e < nb; e++) v[e] = x[i * nb + e];
-        for (int p = bdiag[i] + 1; p < bptr[i + 1]; p++) {
-            const float *u = &lu[(long)p * bs];
-            const double *xj = &x[bcol[p] * nb];
-            UNROLL
-            for (int e = 0; e < nb; e++)
-                UNROLL
-                for (int f = 0; f < nb; f++) v[e] -= u[e * nb + f] * xj[f];
-        }
-        const float *d = &lu[(long)bdiag[i] * bs];
-        UNROLL
-        for (int e = 0; e < nb; e++) {
-            double t = 0;
-            UNROLL
-            for (int f = 0; f < nb; f++) t += d[e * nb + f] * v[f];
-            x[i * nb + e] = t;
-        }
-    }
-}
-
-/* x = (LU)^-1 b, x may alias b; with the factor's own ordering through s->fbuf */
+/* x = (LU)^-1 b, x may alias b; in the factor's own ordering through s->fbuf */
 KERNEL void ilu0_apply(const cm_linsolver *s, const double *b, double *x, int nb)
 {
-    if (s->luf_on) {
-        if (!s->f_on) ilu0_sweeps_f(s, s->bptr, s->bcol, s->bdiag, b, x, nb);
-        else if (!s->ford) ilu0_sweeps_f(s, s->fptr, s->fcol, s->fdiag, b, x, nb);
-        else {
-            double *y = s->fbuf;
-            for (int I = 0; I < s->nbr; I++) for (int e = 0; e < nb; e++) y[I * nb + e] = b[(long)s->ford[I] * nb + e];
-            ilu0_sweeps_f(s, s->fptr, s->fcol, s->fdiag, y, y, nb);
-            for (int I = 0; I < s->nbr; I++) for (int e = 0; e < nb; e++) x[(long)s->ford[I] * nb + e] = y[I * nb + e];
+    const int f = s->f_on, perm = f && s->ford;
+    const int *bptr = f ? s->fptr : s->bptr, *bcol = f ? s->fcol : s->bcol, *bdiag = f ? s->fdiag : s->bdiag;
+    const double *in = b;
+    double *out = x;
+    if (perm) {
+        double *y = s->fbuf;
+        for (int I = 0; I < s->nbr; I++) {
+            const double *bi = &b[(long)s->ford[I] * nb];
+            UNROLL
+            for (int e = 0; e < nb; e++) y[I * nb + e] = bi[e];
         }
-        return;
+        in = out = y;
     }
-    if (!s->f_on) { ilu0_sweeps(s, s->bptr, s->bcol, s->bdiag, b, x, nb); return; }
-    if (!s->ford) { ilu0_sweeps(s, s->fptr, s->fcol, s->fdiag, b, x, nb); return; }
-    double *y = s->fbuf;
-    const int *perm = s->ford;
-    for (int I = 0; I < s->nbr; I++) {
-        const double *bi = &b[(long)perm[I] * nb];
-        UNROLL
-        for (int e = 0; e < nb; e++) y[I * nb + e] = bi[e];
-    }
-    ilu0_sweeps(s, s->fptr, s->fcol, s->fdiag, y, y, nb);
-    for (int I = 0; I < s->nbr; I++) {
-        double *xi = &x[(long)perm[I] * nb];
-        UNROLL
-        for (int e = 0; e < nb; e++) xi[e] = y[I * nb + e];
-    }
+    if (s->luf_on) ilu0_sweeps_f(s, bptr, bcol, bdiag, in, out, nb);
+    else ilu0_sweeps(s, bptr, bcol, bdiag, in, out, nb);
+    if (perm)
+        for (int I = 0; I < s->nbr; I++) {
+            double *xi = &x[(long)s->ford[I] * nb];
+            UNROLL
+            for (int e = 0; e < nb; e++) xi[e] = out[I * nb + e];
+        }
 }
 
 /* y = A_s x (scaled matrix, block CSR) */
@@ -1057,6 +1014,11 @@ static int ilu_factor(cm_linsolver *s, const cm_sparse *a)
  *     alone 54.9 / 68.4; UMFPACK / KLU of the whole system 0.6-0.7 s a factorisation.
  * The residual history has long plateaus (0.9-0.95 a step late in the run), spread over
  * thousands of cells, not a few well or switching cells.
+ * Session 10, true-IMPES weights and this AMG (the 2-year run's settings then), days 730-760
+ * restarted from the 2-year state: ILU(0) 41.4 iterations a solve, block ILU(1) (level-1
+ * fill, ilu_fpat_build) 21.8, ILU(2) 19.1, ILU(3) 15.0; orderings within 3 % at level 0.
+ * So the ILU(0) stage, not the pressure stage, held most of the late iterations; flowsim
+ * takes ILU(1) on 2D-like meshes (docs/physics-flow.md 3.3).
  * Later (CM_CPR_W_TRUE, cpr_setup): true-IMPES weights from the block column sums of the
  * unscaled matrix, applied through the block's own row and column scales, do suit this
  * AMG: the same scene's days 0-10 took 18.6 -> 5.7 GMRES iterations a solve (days 0-60

@@ -52,6 +52,8 @@
  *     pivoting, and a pivot below 1e-10 (the scaled entries are <= 1) is replaced by
  *     +-1e-4 (counted in the statistics) instead of failing; when the factors grow anyway
  *     (estimate ||(LU)^-1 1||_inf > 1e12) they are rebuilt with +-1 replacements;
+ *     the fill level, the ordering and single-precision factors are options
+ *     (cm_linsolver_set_ilu_fill / _order / _single below; default ILU(0), natural, double);
  *   - GMRES(restart) on A_s, initial guess 0, converged when the true residual of the
  *     scaled system is ||R (b - A x)||_2 <= rtol ||R b||_2 (rtol 1e-10 by default), i.e.
  *     the residual of every equation measured in its own row scale; with
