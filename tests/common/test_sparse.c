@@ -937,32 +937,28 @@ TEST(sparse_ilu_fill_pattern_and_order)
  * CPR; a value other than 0 or 1 is refused. */
 TEST(sparse_ilu_single_precision_matches_klu)
 {
-    const cm_ls_kind kinds[2] = {CM_LS_ILU_GMRES, CM_LS_CPR_AMG};
-    for (int kk = 0; kk < 2; kk++) {
+    for (int c = 0; c < 4; c++) { /* ILU-GMRES and CPR, each with ILU(0) and ILU(1) */
+        const cm_ls_kind kind = c < 2 ? CM_LS_ILU_GMRES : CM_LS_CPR_AMG;
+        const int level = c % 2;
         cm_sparse *A;
-        double *xs, *b, *x;
-        cm_linsolver *ls = flow_like_case(kinds[kk], 30, &A, &xs, &b, &x);
-        const int n = cm_sparse_n(A);
-        double *xd = malloc(sizeof(double) * n);
-        cm_linsolver *kd = NULL;
+        double *xs, *b, *x, *xd;
+        cm_linsolver *ls = flow_like_case(kind, 30, &A, &xs, &b, &x), *kd = NULL;
+        xd = malloc(sizeof(double) * (size_t)cm_sparse_n(A));
         CHECK_INT(cm_linsolver_create(CM_LS_KLU, A, &kd), CM_OK);
         CHECK_INT(cm_linsolver_factor(kd, A), CM_OK);
         CHECK_INT(cm_linsolver_solve(kd, b, xd), CM_OK);
         CHECK_INT(cm_linsolver_set_ilu_single(ls, 1), CM_OK);
         CHECK_INT(cm_linsolver_set_iter(ls, 1e-10, 2000, 90), CM_OK);
-        for (int level = 0; level < 2; level++) {
-            CHECK_INT(cm_linsolver_set_ilu_fill(ls, level), CM_OK);
-            CHECK_INT(cm_linsolver_factor(ls, A), CM_OK);
-            int rc = cm_linsolver_solve(ls, b, x);
-            CHECK_MSG(rc == CM_OK, "%s ILU(%d): %s", cm_ls_kind_name(kinds[kk]), level, cm_error_msg());
-            int it = 0;
-            double res = 1;
-            cm_linsolver_stats(ls, &it, &res, NULL);
-            t_info("%s, single-precision ILU(%d): %d iterations, relative residual %.2e, difference to KLU %.2e",
-                   cm_ls_kind_name(kinds[kk]), level, it, res, block_err(x, xd, n));
-            CHECK(res <= 1e-10);
-            CHECK_ABS(block_err(x, xd, n), 0.0, 1e-6);
-        }
+        CHECK_INT(cm_linsolver_set_ilu_fill(ls, level), CM_OK);
+        CHECK_INT(cm_linsolver_factor(ls, A), CM_OK);
+        int rc = cm_linsolver_solve(ls, b, x), it = 0;
+        CHECK_MSG(rc == CM_OK, "%s ILU(%d): %s", cm_ls_kind_name(kind), level, cm_error_msg());
+        double res = 1, err = block_err(x, xd, cm_sparse_n(A));
+        cm_linsolver_stats(ls, &it, &res, NULL);
+        t_info("%s, single-precision ILU(%d): %d iterations, relative residual %.2e, difference to KLU %.2e",
+               cm_ls_kind_name(kind), level, it, res, err);
+        CHECK(res <= 1e-10);
+        CHECK_ABS(err, 0.0, 1e-6);
         cm_error_clear();
         CHECK_INT(cm_linsolver_set_ilu_single(ls, 2), CM_ERR_INTERNAL);
         cm_linsolver_free(ls);
