@@ -822,6 +822,15 @@ TEST(sparse_iterative_nonfinite_entry_keeps_last_factorisation)
         }
 }
 
+/* Factorise and solve; *it and *res from the solve (cm_linsolver_stats); the solve's code. */
+static int factor_solve(cm_linsolver *ls, cm_sparse *A, const double *b, double *x, int *it, double *res)
+{
+    int rc = cm_linsolver_factor(ls, A);
+    if (rc == CM_OK) rc = cm_linsolver_solve(ls, b, x);
+    cm_linsolver_stats(ls, it, res, NULL);
+    return rc;
+}
+
 /* A random permutation of 0..n-1 (Fisher-Yates on urand). */
 static void rand_perm(int *p, int n, unsigned seed)
 {
@@ -907,12 +916,9 @@ TEST(sparse_ilu_fill_pattern_and_order)
         CHECK_INT(cm_linsolver_set_ilu_fill(ls, level), CM_OK);
         CHECK_INT(cm_linsolver_set_ilu_order(ls, pass < 2 ? NULL : perm, nbr), CM_OK);
         CHECK_INT(cm_linsolver_set_iter(ls, 1e-10, 2000, 90), CM_OK);
-        CHECK_INT(cm_linsolver_factor(ls, A), CM_OK);
-        int rc = cm_linsolver_solve(ls, b, x);
-        CHECK_MSG(rc == CM_OK, "pass %d: %s", pass, cm_error_msg());
         int it = 0;
         double res = 1;
-        cm_linsolver_stats(ls, &it, &res, NULL);
+        CHECK_MSG(factor_solve(ls, A, b, x, &it, &res) == CM_OK, "pass %d: %s", pass, cm_error_msg());
         t_info("ILU(%d)%s: %ld blocks, %d iterations, relative residual %.2e, error %.2e", level,
                pass < 2 ? "" : " permuted", cm_linsolver_ilu_blocks(ls), it, res, block_err(x, xs, n));
         if (pass == 0 || pass == 2) CHECK(cm_linsolver_ilu_blocks(ls) == blocks5);
@@ -950,11 +956,11 @@ TEST(sparse_ilu_single_precision_matches_klu)
         CHECK_INT(cm_linsolver_set_ilu_single(ls, 1), CM_OK);
         CHECK_INT(cm_linsolver_set_iter(ls, 1e-10, 2000, 90), CM_OK);
         CHECK_INT(cm_linsolver_set_ilu_fill(ls, level), CM_OK);
-        CHECK_INT(cm_linsolver_factor(ls, A), CM_OK);
-        int rc = cm_linsolver_solve(ls, b, x), it = 0;
-        CHECK_MSG(rc == CM_OK, "%s ILU(%d): %s", cm_ls_kind_name(kind), level, cm_error_msg());
-        double res = 1, err = block_err(x, xd, cm_sparse_n(A));
-        cm_linsolver_stats(ls, &it, &res, NULL);
+        int it = 0;
+        double res = 1;
+        CHECK_MSG(factor_solve(ls, A, b, x, &it, &res) == CM_OK, "%s ILU(%d): %s", cm_ls_kind_name(kind), level,
+                  cm_error_msg());
+        const double err = block_err(x, xd, cm_sparse_n(A));
         t_info("%s, single-precision ILU(%d): %d iterations, relative residual %.2e, difference to KLU %.2e",
                cm_ls_kind_name(kind), level, it, res, err);
         CHECK(res <= 1e-10);
