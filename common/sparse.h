@@ -52,6 +52,8 @@
  *     pivoting, and a pivot below 1e-10 (the scaled entries are <= 1) is replaced by
  *     +-1e-4 (counted in the statistics) instead of failing; when the factors grow anyway
  *     (estimate ||(LU)^-1 1||_inf > 1e12) they are rebuilt with +-1 replacements;
+ *     the fill level, the ordering and single-precision factors are options
+ *     (cm_linsolver_set_ilu_fill / _order / _single below; default ILU(0), natural, double);
  *   - GMRES(restart) on A_s, initial guess 0, converged when the true residual of the
  *     scaled system is ||R (b - A x)||_2 <= rtol ||R b||_2 (rtol 1e-10 by default), i.e.
  *     the residual of every equation measured in its own row scale; with
@@ -183,6 +185,23 @@ int cm_linsolver_set_pressure_reuse(cm_linsolver *s, int max_reuse);
  * iterates change by rounding), 0 (the default) does not. CM_ERR_INTERNAL on another value.
  * Others accept and ignore it. */
 int cm_linsolver_set_gmres_keep(cm_linsolver *s, int keep);
+/* CM_LS_ILU_GMRES and CM_LS_CPR_AMG: the block ILU's own ordering and fill, from the next
+ * factorisation (the matrix, the CPR stage and GMRES keep the caller's numbering):
+ *   - perm (nbr = n / nb entries, a permutation: perm[new] = old block), NULL: natural; the
+ *     factor is computed and applied in that order of block rows and columns;
+ *   - level 0..8: block ILU(level), the pattern's fill by the symbolic level rule (Saad
+ *     2003, 10.3.3); 0 (default) = ILU(0) on the block pattern of A.
+ * Neither set: the earlier factorisation bit for bit. CM_ERR_INTERNAL on a bad argument (the
+ * permutation is checked: every block once). */
+int cm_linsolver_set_ilu_order(cm_linsolver *s, const int *perm, int nbr);
+int cm_linsolver_set_ilu_fill(cm_linsolver *s, int level);
+/* CM_LS_ILU_GMRES and CM_LS_CPR_AMG: single = 1 applies the block-ILU factors rounded to
+ * single precision (factored in double; the sweeps accumulate in double), from the next
+ * factorisation: half the bytes a preconditioner application reads. GMRES, its operator and
+ * its true-residual test stay in double, so only the preconditioner changes. 0 (default). */
+int cm_linsolver_set_ilu_single(cm_linsolver *s, int single);
+/* Blocks of the last successful block-ILU factorisation (its pattern, fill included); 0 before. */
+long cm_linsolver_ilu_blocks(const cm_linsolver *s);
 typedef enum { CM_CPR_P_AMG = 0, CM_CPR_P_LU = 1, CM_CPR_P_AUTO = 2 } cm_cpr_pressure;
 int cm_linsolver_set_pressure_solver(cm_linsolver *s, cm_cpr_pressure k);
 /* CM_LS_CPR_AMG: the decoupling weights w_i of the pressure stage, from the next

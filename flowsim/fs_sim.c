@@ -398,7 +398,23 @@ static int make_solver(fs_sim *s)
     CM_TRY(cm_linsolver_set_pressure_weights(s->ls, s->m->cpr_weights));
     CM_TRY(cm_linsolver_set_pressure_sweeps(s->ls, s->m->amg_sweeps));
     CM_TRY(cm_linsolver_set_iter(s->ls, 0, 0, 90)); /* build_matrix says why 90 */
-    return cm_linsolver_set_block(s->ls, s->neq);
+    CM_TRY(cm_linsolver_set_block(s->ls, s->neq));
+    /* The block ILU (CPR's second stage) with level-1 fill on 2D-like meshes (at most 2.5
+     * connections a cell, the AMG reuse's rule): the 7-point ILU of a 5-point stencil.
+     * cases/field-class3-rz.ini days 730-760 (restarted from the 2-year state): GMRES 41.4
+     * -> 21.8 iterations a solve, 3.43 -> 2.53 s user CPU; level 2 19.1 a solve for the
+     * same CPU, level 3 15.0 and 3.24 s; other cell orderings (z fastest, r reversed, by
+     * pressure) within 3 % of the natural one at level 0, z fastest 27.4 at level 1. On
+     * bench-3d-30 level 1 saves 10 % of the iterations for a third more linear-solve time:
+     * 3D-like meshes keep ILU(0). docs/physics-flow.md 3.3 (session 10). */
+    const int like3d = (double)s->n_conn > 2.5 * s->n;
+    const int fill = s->m->ilu_fill >= 0 ? s->m->ilu_fill : like3d ? 0 : 1;
+    /* ... and its factors applied in single precision there (ilu_single = -1, auto): the same
+     * window 2.15-2.35 -> 2.07-2.10 s user CPU, three runs each; the 2-year run 132.3 ->
+     * 117.7 s side by side (docs/physics-flow.md 3.3) */
+    const int single = s->m->ilu_single >= 0 ? s->m->ilu_single : !like3d;
+    CM_TRY(cm_linsolver_set_ilu_single(s->ls, single));
+    return cm_linsolver_set_ilu_fill(s->ls, fill);
 }
 
 int fs_sim_reset(fs_sim *s, const fs_sim *p)
