@@ -509,6 +509,10 @@ int ms_batch_run_in(ms_session *ss, const char *path, ms_model **model, ms_batch
         rc = exec(ss, path, &cmds[i], model, stats, src[0] ? src : NULL);
         if (ss->hooks.agree) rc = ss->hooks.agree(ss->hooks.ctx, rc);   /* every rank stops together */
         if (rc != CM_OK) break;
+        /* the MPI flavour's other ranks: rank 0 has written the SAV (the agree waited for it)
+         * and remembered it; they remember it too, so that the next call's `restore` of it is
+         * a copy on every rank, not a parse of the whole file on all but rank 0 */
+        if (cmds[i].cmd == C_SAVE && !ss->hooks.writer && ss->cache_on) remember(ss, cmds[i].arg, *model);
         if (cmds[i].cmd == C_RESTORE) { sav = cmds[i].arg; imp = NULL; }
         else if (cmds[i].cmd == C_IMPORT) imp = cmds[i].arg;
         else continue;

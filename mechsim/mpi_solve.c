@@ -43,6 +43,10 @@ typedef struct {
     Mat A;
     Mat P;                  /* the elastic stiffness preconditioning a non-linear tangent (or NULL) */
     int want_P;
+    int p_stale;            /* P holds the moduli of an earlier solve (kept across calls, below) */
+    int p_rebuild;          /* a stale P no longer preconditions well: the next linear solve rebuilds it */
+    int stale_ok;           /* -mechsim_pc_stale (default true) */
+    double *p_mod;          /* with p_stale: the owned zones' K, G, cohesion P was assembled at */
     Vec R, du;
     KSP ksp;
     MatNullSpace nsp;
@@ -53,12 +57,12 @@ typedef struct {
 /* What a solve leaves for the next one (mpi_solve.h): the matrices, the KSP with its PC, and
  * what they were built from (the owned zones' moduli, the prescribed components). */
 struct ms_mpi_keep {
-    int valid, nd, z0, z1, linear, want_P, pc_its0, pc_valid;
+    int valid, nd, z0, z1, linear, want_P, pc_its0, pc_valid, p_rebuild;
     Mat A, P;
     Vec R, du;
     KSP ksp;
     MatNullSpace nsp;
-    double *mod;            /* K, G, cohesion of the owned zones */
+    double *mod;            /* K, G, cohesion of the owned zones the matrices were assembled at */
     unsigned char *fixed;   /* nd */
 };
 
@@ -102,7 +106,7 @@ static double cpu_s(void)
 static void mwork_free(mwork *w)
 {
     free(w->fixed); free(w->target); free(w->fext); free(w->f0); free(w->fint); free(w->fref);
-    free(w->u0); free(w->uc);
+    free(w->u0); free(w->uc); free(w->p_mod);
     if (!w->c_borrowed) { free(w->sig_c); free(w->eps_c); free(w->epsp_c); free(w->epeq_c); free(w->flags_c); }
     free(w->sig_t); free(w->eps_t); free(w->epsp_t); free(w->epeq_t); free(w->flags_t);
     if (w->ksp) KSPDestroy(&w->ksp);
@@ -610,11 +614,28 @@ static int create_ksp(const ms_model *m, const ms_mpi_part *p, const ms_mpi_opts
     PetscBool pel = PETSC_TRUE;
     PTRY(PetscOptionsGetBool(NULL, NULL, "-mechsim_pc_elastic", &pel, NULL));
     w->want_P = !w->linear && pel == PETSC_TRUE;
+    PetscBool stale = PETSC_TRUE;
+    PTRY(PetscOptionsGetBool(NULL, NULL, "-mechsim_pc_stale", &stale, NULL));
+    w->stale_ok = stale == PETSC_TRUE;
     KSPType kt;
     PCType pt;
     PTRY(KSPGetType(w->ksp, &kt));
     PTRY(PCGetType(pc, &pt));
     if (st) { snprintf(st->ksp_type, sizeof st->ksp_type, "%s", kt); snprintf(st->pc_type, sizeof st->pc_type, "%s", pt); }
+    return CM_OK;
+}
+
+/* A non-linear model's P assembled again at the zones' current moduli (it held an earlier
+ * call's, and stopped preconditioning well or failed): the next Krylov solve sets the PC up. */
+static int p_refresh(ms_model *m, const ms_mpi_part *p, mwork *w)
+{
+    PTRY(MatZeroEntries(w->P));
+    CM_TRY(assemble_elastic(m, p, w));
+    w->p_stale = 0;
+    w->p_rebuild = 0;
+    free(w->p_mod);
+    w->p_mod = NULL;
+    w->pc_its0 = -1;
     return CM_OK;
 }
 
@@ -646,16 +667,26 @@ static int krylov(const ms_mpi_part *p, mwork *w, int fresh, ms_mpi_stats *st, K
  * preconditioning well: it is reused while a solve needs at most 3 times the iterations of
  * the solve right after its set-up (and at least 10 more), and set up again otherwise or when
  * a solve with it fails. Iteration counts and reasons are the same on every rank. */
-static int linear_solve(const ms_mpi_part *p, mwork *w, ms_mpi_stats *st)
+static int linear_solve(ms_model *m, const ms_mpi_part *p, mwork *w, ms_mpi_stats *st)
 {
     KSPConvergedReason why;
     PetscInt its;
+    if (w->P && w->p_rebuild) CM_TRY(p_refresh(m, p, w));
     int fresh = w->P ? w->pc_its0 < 0
                      : w->linear ? !w->pc_valid
                                  : !w->pc_reuse || w->pc_its0 < 0 || w->pc_last > 3 * w->pc_its0 + 10;
     CM_TRY(krylov(p, w, fresh, st, &why, &its));
     if (why < 0 && !fresh && !w->P) { fresh = 1; CM_TRY(krylov(p, w, 1, st, &why, &its)); }
+    if (why < 0 && w->P && w->p_stale) {   /* a stale P failed: the current moduli's, set up afresh */
+        CM_TRY(p_refresh(m, p, w));
+        fresh = 1;
+        CM_TRY(krylov(p, w, 1, st, &why, &its));
+    }
     if (fresh) w->pc_its0 = (int)its;
+    /* a stale P that costs more than a quarter (and 5) more iterations than right after its
+     * set-up is rebuilt by the next linear solve: a GAMG set-up costs ~35 Krylov iterations a
+     * rank (docs/scaling.md 3, the 3-D field scene, session 10) */
+    else if (w->P && w->p_stale && its > (5 * w->pc_its0) / 4 + 5) w->p_rebuild = 1;
     w->pc_last = (int)its;
     w->pc_valid = w->linear;
     if (why < 0) {
@@ -725,20 +756,35 @@ int ms_mpi_solve(ms_model *m, const ms_mpi_part *p, const ms_mpi_opts *o, double
     if (rc == CM_OK) rc = cm_mpi_agree(p->comm, create_ksp(m, p, o, &w, st));
     ms_mpi_keep *k = o ? o->keep : NULL;
     if (rc == CM_OK && k && k->valid) {   /* the last solve's matrices and PC, if built from the same */
-        int same = k->nd == w.nd && k->z0 == p->z0 && k->z1 == p->z1 && k->linear == w.linear &&
-                   k->want_P == w.want_P && !memcmp(k->fixed, w.fixed, (size_t)w.nd);
-        for (int z = p->z0; z < p->z1 && same; z++) {
+        int same[2];                      /* the same unknowns and prescribed components; and moduli */
+        same[0] = k->nd == w.nd && k->z0 == p->z0 && k->z1 == p->z1 && k->linear == w.linear &&
+                  k->want_P == w.want_P && !memcmp(k->fixed, w.fixed, (size_t)w.nd);
+        same[1] = same[0];
+        for (int z = p->z0; z < p->z1 && same[1]; z++) {
             const double *q = &k->mod[3 * (size_t)(z - p->z0)];
-            same = q[0] == m->K[z] && q[1] == m->G[z] && q[2] == m->coh[z];
+            same[1] = q[0] == m->K[z] && q[1] == m->G[z] && q[2] == m->coh[z];
         }
-        MPI_Allreduce(MPI_IN_PLACE, &same, 1, MPI_INT, MPI_MIN, p->comm);
-        if (same) {
+        MPI_Allreduce(MPI_IN_PLACE, same, 2, MPI_INT, MPI_MIN, p->comm);
+        /* A non-linear model's operator is its tangent, assembled anew every Newton iteration;
+         * the elastic P of an earlier call's moduli (a coupled call changes them by the hydrate
+         * saturations, most zones by little or not at all) still preconditions it, so it is
+         * kept with its GAMG hierarchy, stale, until it costs iterations (linear_solve). The
+         * assembly of P and the set-up were ~40 % of a mechanics call of the 3-D field scene
+         * (docs/scaling.md 3, session 10). */
+        int stale = same[0] && !same[1] && w.want_P && k->P && w.stale_ok;
+        if (same[1] || stale) {
             KSPDestroy(&w.ksp);
             w.A = k->A; w.P = k->P; w.R = k->R; w.du = k->du; w.ksp = k->ksp; w.nsp = k->nsp;
             k->A = k->P = NULL; k->R = k->du = NULL; k->ksp = NULL; k->nsp = NULL;
             w.assembled = 1;
             w.pc_its0 = k->pc_its0;
             w.pc_valid = k->pc_valid;
+            if (stale) {
+                w.p_stale = 1;
+                w.p_rebuild = k->p_rebuild;
+                w.p_mod = k->mod;
+                k->mod = NULL;
+            }
         }
         keep_drop(k);
     }
@@ -800,7 +846,7 @@ int ms_mpi_solve(ms_model *m, const ms_mpi_part *p, const ms_mpi_opts *o, double
                 }
                 if (residual(m, p, &w, lam, ratio) != 0) { snprintf(why, sizeof why, "non-finite out-of-balance force"); break; }
             }
-            int lrc = cm_mpi_agree(p->comm, linear_solve(p, &w, st));
+            int lrc = cm_mpi_agree(p->comm, linear_solve(m, p, &w, st));
             if (lrc != CM_OK) {
                 if (lrc < 0) { rc = lrc; goto done; }
                 snprintf(why, sizeof why, "%s", cm_error_msg());
@@ -894,18 +940,23 @@ int ms_mpi_solve(ms_model *m, const ms_mpi_part *p, const ms_mpi_opts *o, double
     /* a linear model's matrix and PC, or a non-linear one's elastic preconditioner, for the
      * next solve (mechsim serve: the coupler's next call) */
     if (k && (w.linear || w.P)) {
-        k->mod = malloc(sizeof(double) * 3 * (size_t)(p->z1 - p->z0 ? p->z1 - p->z0 : 1));
-        k->fixed = malloc((size_t)w.nd);
-        if (k->mod && k->fixed) {
-            for (int z = p->z0; z < p->z1; z++) {
+        if (w.p_stale && w.p_mod) {   /* the moduli P was assembled at */
+            k->mod = w.p_mod;
+            w.p_mod = NULL;
+        } else {
+            k->mod = malloc(sizeof(double) * 3 * (size_t)(p->z1 - p->z0 ? p->z1 - p->z0 : 1));
+            for (int z = p->z0; z < p->z1 && k->mod; z++) {
                 double *q = &k->mod[3 * (size_t)(z - p->z0)];
                 q[0] = m->K[z]; q[1] = m->G[z]; q[2] = m->coh[z];
             }
+        }
+        k->fixed = malloc((size_t)w.nd);
+        if (k->mod && k->fixed) {
             memcpy(k->fixed, w.fixed, (size_t)w.nd);
             k->A = w.A; k->P = w.P; k->R = w.R; k->du = w.du; k->ksp = w.ksp; k->nsp = w.nsp;
             w.A = w.P = NULL; w.R = w.du = NULL; w.ksp = NULL; w.nsp = NULL;
             k->nd = w.nd; k->z0 = p->z0; k->z1 = p->z1; k->linear = w.linear; k->want_P = w.want_P;
-            k->pc_its0 = w.pc_its0; k->pc_valid = w.pc_valid;
+            k->pc_its0 = w.pc_its0; k->pc_valid = w.pc_valid; k->p_rebuild = w.p_stale && w.p_rebuild;
             k->valid = 1;
         } else keep_drop(k);   /* no room: the next solve builds its own */
     }

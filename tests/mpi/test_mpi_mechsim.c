@@ -430,7 +430,11 @@ static const char *SERVE_SCENE =
     "[mech_boundary B]\nface = zmin\ntype = roller\n"
     "[mech_boundary T]\nface = zmax\ntype = traction\npressure_pa = 10e6\n";
 
-static void write_f2m16(const char *path)
+static void write_f2m16_sat(const char *path, double s0, double ds);
+static void write_f2m16(const char *path) { write_f2m16_sat(path, 0.2, 0.0); }
+
+/* S_H = s0 + ds i in cell i (the moduli and cohesion of every zone follow it). */
+static void write_f2m16_sat(const char *path, double s0, double ds)
 {
     ex_header h;
     ex_header_init(&h, EX_KIND_FLOW_TO_MECH);
@@ -444,7 +448,7 @@ static void write_f2m16(const char *path)
     ex_writer *w = NULL;
     CHECK_MSG(ex_writer_open(path, &h, NULL, &w) == CM_OK, "%s", cm_error_msg());
     double P[16], T[16], S[16], A[16], G[16];
-    for (int i = 0; i < 16; i++) { P[i] = 4e6; T[i] = 290.0; S[i] = 0.2; A[i] = 0.8; G[i] = 0.0; }
+    for (int i = 0; i < 16; i++) { P[i] = 4e6; T[i] = 290.0; S[i] = s0 + ds * i; A[i] = 0.8; G[i] = 0.0; }
     CHECK_INT(ex_writer_put(w, "pore_pressure_effective", P, 16), CM_OK);
     CHECK_INT(ex_writer_put(w, "temperature", T, 16), CM_OK);
     CHECK_INT(ex_writer_put(w, "sat_hydrate", S, 16), CM_OK);
@@ -545,4 +549,76 @@ TEST(mpi_serve_answers_and_writes_as_the_serial_serve)
     CHECK(fabs(sm - ss) <= 1e-9 * fabs(ss));
     ec = t_run(out, sizeof out, "%s/exchange check %s/r-mpi.h5", t_bin(), d);
     CHECK_MSG(ec == 0, "%s", out);
+}
+
+/* Two coupled calls of a persistent worker whose second import changes every zone's moduli
+ * (S_H 0.2 -> 0.2 + 0.005 i): on 2 ranks the second Mohr-Coulomb solve is preconditioned by
+ * the first call's GAMG hierarchy on the elastic stiffness of the first call's moduli (kept
+ * stale, mpi_solve.h), with -mechsim_pc_stale 0 by a fresh one of the current moduli. Both
+ * must give the serial serve's (direct solver) exported block and results to 1e-9 relative
+ * (Krylov tolerance 1e-12), as the test above; the run without the stale P sets GAMG up
+ * once a call (the moduli differ), the default one at most as often. */
+TEST(mpi_serve_stale_preconditioner_across_calls_matches_serial)
+{
+    const char *mpx = mpiexec();
+    if (!*mpx) return;
+    const char *d = t_tmpdir();
+    char path[1024], in[1024], out[16384], text[4096];
+    snprintf(path, sizeof path, "%s/serve.ini", d);
+    t_write_text(path, SERVE_SCENE);
+    int ec = t_run(out, sizeof out, "%s/mechsim run %s --out %s/run", t_bin(), path, d);
+    CHECK_MSG(ec == 0, "mechsim run: exit %d\n%s", ec, out);
+    snprintf(path, sizeof path, "%s/f2m-a.h5", d);
+    write_f2m16_sat(path, 0.2, 0.0);
+    snprintf(path, sizeof path, "%s/f2m-b.h5", d);
+    write_f2m16_sat(path, 0.2, 0.005);
+    static const char *const who[3] = {"ser", "mpi", "fresh"};
+    static const char *const how[3] = {"", "", " -mechsim_pc_stale 0"};
+    for (int k = 0; k < 3; k++) {
+        for (int c = 0; c < 2; c++) {
+            snprintf(path, sizeof path, "%s/call-%c-%s.ini", d, "ab"[c], who[k]);
+            snprintf(text, sizeof text, "restore %s/run/mech.sav\nimport %s/f2m-%c.h5\nsolve ratio=1e-9 steps=30\n"
+                     "export %s/m2f-%c-%s.h5\nresults %s/r-%c-%s.h5\n", d, d, "ab"[c], d, "ab"[c], who[k], d,
+                     "ab"[c], who[k]);
+            t_write_text(path, text);
+        }
+        snprintf(in, sizeof in, "%s/in-%s.txt", d, who[k]);
+        snprintf(text, sizeof text, "batch %s/call-a-%s.ini\nbatch %s/call-b-%s.ini\nquit\n", d, who[k], d, who[k]);
+        t_write_text(in, text);
+        if (k == 0) ec = t_run(out, sizeof out, "%s/mechsim serve < %s 2>%s/ser.err", t_bin(), in, d);
+        else ec = t_run(out, sizeof out, "MECHSIM_MPI_MEM=1 %s -n 2 %s/mechsim serve --rtol 1e-12%s < %s 2>%s/%s.err",
+                        mpx, mpi_bin(), how[k], in, d, who[k]);
+        CHECK_MSG(ec == 0, "%s serve: exit %d\n%s", who[k], ec, out);
+        CHECK_MSG(!strncmp(out, "ok\nok\n", 6), "%s serve replies:\n%s", who[k], out);
+    }
+    for (int k = 1; k < 3; k++) {
+        static const char *const f[2] = {"m2f-b", "r-b"};
+        for (int i = 0; i < 2; i++) {
+            ec = t_run(out, sizeof out, "%s/exchange diff %s/%s-ser.h5 %s/%s-%s.h5 --rtol 1e-9 --atol 1e-6", t_bin(), d,
+                       f[i], d, f[i], who[k]);
+            CHECK_MSG(ec == 0, "%s-%s against the serial serve's:\n%s", f[i], who[k], out);
+        }
+        double *ua, *sa, *ub, *sb;
+        int64_t nn, nz, nn2, nz2;
+        snprintf(path, sizeof path, "%s/r-b-ser.h5", d);
+        read_results(path, &ua, &sa, &nn, &nz);
+        snprintf(path, sizeof path, "%s/r-b-%s.h5", d, who[k]);
+        read_results(path, &ub, &sb, &nn2, &nz2);
+        CHECK_INT(nn2, nn);
+        double umax = max_abs(ua, 3 * (size_t)nn), eu = max_diff(ua, ub, 3 * (size_t)nn) / umax;
+        t_info("second call, 2 ranks (%s): displacement rel diff %.2g of %.3g m (tolerance 1e-9)",
+               k == 1 ? "stale preconditioner" : "fresh preconditioner", eu, umax);
+        CHECK(umax > 1e-4);
+        CHECK(eu <= 1e-9);
+        free(ua); free(sa); free(ub); free(sb);
+    }
+    /* the set-ups (MECHSIM_MPI_MEM's notes): the moduli differ, so the fresh run sets up twice */
+    long n[3] = {0, 0, 0};
+    for (int k = 1; k < 3; k++) {
+        t_run(out, sizeof out, "grep -c 'rank 0 pc set up' %s/%s.err", d, who[k]);
+        n[k] = strtol(out, NULL, 10);
+    }
+    t_info("GAMG set-ups on rank 0 over the two calls: %ld with the stale preconditioner, %ld without", n[1], n[2]);
+    CHECK(n[2] >= 2);
+    CHECK(n[1] >= 1 && n[1] <= n[2]);
 }
