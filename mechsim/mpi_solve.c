@@ -809,19 +809,26 @@ int ms_mpi_solve(ms_model *m, const ms_mpi_part *p, const ms_mpi_opts *o, double
         if (1.0 - lam < 1e-12) lam = 1.0;
         GP_COPY(u, w.uc, nd);
         set_prescribed(&w, u, lam);
-        int ok = 0, it;
+        int ok = 0, it, all_elastic = 0;
         double r0 = HUGE_VAL;
         for (it = 0; it <= max_newton; it++) {
             /* an elastic model is linear: after its first correction the check needs the
-             * forces only (the tangent is built below if the check fails after all) */
-            int with_K = !(w.linear && (it > 0 || w.pc_valid));
+             * forces only (the tangent is built below if the check fails after all); so is a
+             * non-linear one whose points were all elastic at the last iterate (its tangent
+             * was the elastic one: a coupled call's first solves, no zone plastic), and the
+             * tangent skipped is ~2/3 of an assembly's work (docs/scaling.md 3). Either way
+             * the forces, the ratio and so the path are those of the tangent's assembly. */
+            int with_K = w.linear ? !(it > 0 || w.pc_valid) : !(it > 0 && all_elastic);
             rc = assemble(m, p, &w, u, lam, lam_c, with_K, st);
-            ms_mpi_note(p, "assembled");
+            ms_mpi_note(p, with_K ? "assembled" : "forces");
             if (rc != CM_OK) {
                 if (rc < 0 && rc != CM_ERR_NUMERIC) goto done;
                 snprintf(why, sizeof why, "%s", cm_error_msg());
                 break;
             }
+            int n_pl = w.n_plastic_now;
+            MPI_Allreduce(MPI_IN_PLACE, &n_pl, 1, MPI_INT, MPI_SUM, p->comm);
+            all_elastic = n_pl == 0;
             int q = residual(m, p, &w, lam, ratio);
             if (q == -2) { rc = cm_error_set_at(__FILE__, __LINE__, CM_ERR_INTERNAL, "PETSc: residual vector"); goto done; }
             if (q < 0) { snprintf(why, sizeof why, "non-finite out-of-balance force"); break; }
