@@ -459,18 +459,26 @@ static void write_f2m16_sat(const char *path, double s0, double ds)
     CHECK_MSG(ex_writer_commit(w) == CM_OK, "%s", cm_error_msg());
 }
 
+/* SERVE_SCENE in d and its serial run (d/run/mech.sav: the SAV the calls restore). */
+static void serve_start(const char *d)
+{
+    char path[1024], out[8192];
+    snprintf(path, sizeof path, "%s/serve.ini", d);
+    t_write_text(path, SERVE_SCENE);
+    int ec = t_run(out, sizeof out, "%s/mechsim run %s --out %s/run", t_bin(), path, d);
+    CHECK_MSG(ec == 0, "mechsim run: exit %d\n%s", ec, out);
+}
+
 TEST(mpi_serve_answers_and_writes_as_the_serial_serve)
 {
     const char *mpx = mpiexec();
     if (!*mpx) return;
     const char *d = t_tmpdir();
     char path[1024], in[1024], out[16384], out_ser[16384], text[4096];
-    snprintf(path, sizeof path, "%s/serve.ini", d);
-    t_write_text(path, SERVE_SCENE);
-    int ec = t_run(out, sizeof out, "%s/mechsim run %s --out %s/run", t_bin(), path, d);
-    CHECK_MSG(ec == 0, "mechsim run: exit %d\n%s", ec, out);
+    serve_start(d);
     snprintf(path, sizeof path, "%s/f2m.h5", d);
     write_f2m16(path);
+    int ec;
     static const char *const who[2] = {"ser", "mpi"};
     for (int k = 0; k < 2; k++) {
         snprintf(path, sizeof path, "%s/call-%s.ini", d, who[k]);
@@ -564,10 +572,8 @@ TEST(mpi_serve_stale_preconditioner_across_calls_matches_serial)
     if (!*mpx) return;
     const char *d = t_tmpdir();
     char path[1024], in[1024], out[16384], text[4096];
-    snprintf(path, sizeof path, "%s/serve.ini", d);
-    t_write_text(path, SERVE_SCENE);
-    int ec = t_run(out, sizeof out, "%s/mechsim run %s --out %s/run", t_bin(), path, d);
-    CHECK_MSG(ec == 0, "mechsim run: exit %d\n%s", ec, out);
+    serve_start(d);
+    int ec;
     snprintf(path, sizeof path, "%s/f2m-a.h5", d);
     write_f2m16_sat(path, 0.2, 0.0);
     snprintf(path, sizeof path, "%s/f2m-b.h5", d);
