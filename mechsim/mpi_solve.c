@@ -328,6 +328,41 @@ static int create_matrix(const ms_model *m, const ms_mpi_part *p, mwork *w)
     return CM_OK;
 }
 
+/* Ke += B^T (D B) w of one Gauss point (b its 6 x ne rows of B; DB scratch), both assemblies'
+ * element loop: DB row by row with q outside c (each DB value summed over q in the same order
+ * as a dot product, so the same bits), then Ke row by row. A hexahedron's ne = 24 gets a copy
+ * with the trip counts known, which GCC's -O2 vectorizes: the element products were ~70 % of a
+ * tangent assembly's instructions in the 3-D field scene (callgrind, docs/scaling.md 3). */
+static inline __attribute__((always_inline)) void ke_point_n(const double *restrict D, const double *restrict b,
+                                                             double w, int ne, double *restrict DB,
+                                                             double *restrict Ke)
+{
+    for (int r = 0; r < 6; r++) {
+        double *restrict dbr = &DB[r * ne];
+        for (int c = 0; c < ne; c++) dbr[c] = 0.0;
+        for (int q = 0; q < 6; q++) {
+            double d = D[6 * r + q];
+            const double *restrict bq = &b[q * ne];
+            for (int c = 0; c < ne; c++) dbr[c] += d * bq[c];
+        }
+        for (int c = 0; c < ne; c++) dbr[c] *= w;
+    }
+    for (int i = 0; i < ne; i++)
+        for (int r = 0; r < 6; r++) {
+            double bri = b[r * ne + i];
+            if (bri == 0.0) continue;
+            const double *restrict dbr = &DB[r * ne];
+            double *restrict kr = &Ke[i * ne];
+            for (int j = 0; j < ne; j++) kr[j] += bri * dbr[j];
+        }
+}
+
+static void ke_point(const double *D, const double *b, double w, int ne, double *DB, double *Ke)
+{
+    if (ne == 24) ke_point_n(D, b, w, 24, DB, Ke);
+    else ke_point_n(D, b, w, ne, DB, Ke);
+}
+
 /* The elastic stiffness of the owned zones (each material's elastic tangent at the zone's
  * current moduli) into w->P: SPD whatever the zones' plastic state, the preconditioning
  * matrix of a Mohr-Coulomb solve (-mechsim_pc_elastic). */
@@ -348,21 +383,7 @@ static int assemble_elastic(ms_model *m, const ms_mpi_part *p, mwork *w)
         for (int a = 0; a < m->npz; a++)
             for (int k = 0; k < m->dim; k++) idx[a * m->dim + k] = cn[z * m->npz + a] * m->dim + k;
         memset(Ke, 0, sizeof(double) * (size_t)ne * ne);
-        for (int ip = 0; ip < m->ngp; ip++) {
-            const double *b = B + (size_t)ip * 6 * ne;
-            for (int r = 0; r < 6; r++)
-                for (int c = 0; c < ne; c++) {
-                    double sum = 0.0;
-                    for (int q = 0; q < 6; q++) sum += D[6 * r + q] * b[q * ne + c];
-                    DB[r * ne + c] = sum * wt[ip];
-                }
-            for (int i = 0; i < ne; i++)
-                for (int r = 0; r < 6; r++) {
-                    double bri = b[r * ne + i];
-                    if (bri == 0.0) continue;
-                    for (int j = 0; j < ne; j++) Ke[i * ne + j] += bri * DB[r * ne + j];
-                }
-        }
+        for (int ip = 0; ip < m->ngp; ip++) ke_point(D, B + (size_t)ip * 6 * ne, wt[ip], ne, DB, Ke);
         for (int i = 0; i < ne; i++)
             for (int j = 0; j < ne; j++)
                 if ((w->fixed[idx[i]] || w->fixed[idx[j]]) && i != j) Ke[i * ne + j] = 0.0;
@@ -457,22 +478,7 @@ static int assemble_local(ms_model *m, const ms_mpi_part *p, mwork *w, const dou
                 for (int r = 0; r < 6; r++) s += b[r * ne + c] * st[r];
                 fe[c] += s * wt[ip];
             }
-            if (want_K) {
-                for (int r = 0; r < 6; r++)
-                    for (int c = 0; c < ne; c++) {
-                        double s = 0.0;
-                        for (int q = 0; q < 6; q++) s += D[6 * r + q] * b[q * ne + c];
-                        DB[r * ne + c] = s * wt[ip];
-                    }
-                for (int i = 0; i < ne; i++)
-                    for (int r = 0; r < 6; r++) {
-                        double bri = b[r * ne + i];
-                        if (bri == 0.0) continue;
-                        const double *dbr = &DB[r * ne];
-                        double *kr = &Ke[i * ne];
-                        for (int j = 0; j < ne; j++) kr[j] += bri * dbr[j];
-                    }
-            }
+            if (want_K) ke_point(D, b, wt[ip], ne, DB, Ke);
         }
         w->n_plastic_now += zone_plastic;
         for (int a = 0; a < m->npz; a++) {
