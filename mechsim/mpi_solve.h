@@ -38,7 +38,11 @@
  * model's assembled stiffness and its AMG hierarchy, or a non-linear model's elastic
  * preconditioning matrix and its hierarchy, reused by the next solve when the owned zones'
  * moduli (K, G, cohesion) and the prescribed components are bit for bit the same, rebuilt
- * otherwise (then a coupled call pays forces and Krylov only, no assembly or set-up). */
+ * otherwise (then a coupled call pays forces and Krylov only, no assembly or set-up). A
+ * non-linear model's P and hierarchy are also kept when only the moduli differ (a coupled
+ * call's import changes them): stale, the tangent assembled as always, P rebuilt at the current
+ * moduli once a solve needs more than 1.25 x + 5 the Krylov iterations of the solve after its
+ * set-up, or fails (-mechsim_pc_stale 0: rebuilt whenever a modulus differs). */
 typedef struct ms_mpi_keep ms_mpi_keep;
 int ms_mpi_keep_create(ms_mpi_keep **out);
 void ms_mpi_keep_free(ms_mpi_keep *k);
