@@ -7,7 +7,8 @@
  * = newton, is refused with exit 2 naming the key; a request stream to the 2-rank worker
  * (a bad line, a step with --defer-save, `save`, a step from that state with the flow->mech
  * export, a damaged frame and a `--mech -` without one) is answered as the serial serve answers it, and its state and export files hold
- * the serial worker's values. Skipped (a line says so) when mpiexec or bin-mpi/flowsim
+ * the serial worker's values; a run on MPI workers killed after half its calls resumes (new
+ * MPI workers) to the uninterrupted run's history. Skipped (a line says so) when mpiexec or bin-mpi/flowsim
  * ($HBSIM_BIN_MPI) is missing. */
 #include "tests/testlib.h"
 #include "exchange/series.h"
@@ -309,6 +310,56 @@ TEST(mpi_coupled_terzaghi_frames_equal_files)
         for (int i = 0; i < na && i < nb; i++) e = fmax(e, fabs(va[i] - vb[i]));
         double tol = c < 2 ? 1e-4 : 1e-10;
         t_info("%s: max diff over %d steps %.2g (tolerance %.0e)", cols[c], na, e, tol);
+        CHECK(e <= tol);
+    }
+}
+
+/* A run on MPI workers (ranks_flow = ranks_mech = 2) killed after half its calls (the
+ * coupler's own SIGKILL, HBSIM_CP_SELFKILL: the workers see their channels close and end)
+ * and resumed: `coupler resume` starts new MPI workers from the last commit, and the run ends
+ * as the uninterrupted one, every step's monitors within the coupling tolerances (1 Pa,
+ * 1e-8 m; as the test above) and the same steps; the summary counts the two sessions. */
+TEST(mpi_coupled_resume_after_a_kill_matches_the_uninterrupted_run)
+{
+    const char *mpx = mpiexec();
+    if (!*mpx) return;
+    char msim[1100];
+    snprintf(msim, sizeof msim, "%s/mechsim", mpi_bin());
+    if (access(msim, X_OK) != 0) { t_info("skipped: no %s", msim); return; }
+    const char *d = t_tmpdir();
+    static char head[65536], tail[65536], scene[140000];
+    char path[1024], out[8192], a[1200], b[1200], key[1400];
+    if (!terzaghi(head, sizeof head, tail, sizeof tail)) return;
+    snprintf(path, sizeof path, "%s/terz.ini", d);
+    snprintf(key, sizeof key, "ranks_flow = 2\nranks_mech = 2\nmpi_bin_dir = %s\n", mpi_bin());
+    snprintf(scene, sizeof scene, "%s%s%s", head, key, tail);
+    t_write_text(path, scene);
+    int ec = t_run(out, sizeof out, "%s/coupler run %s --out %s/full --quiet", t_bin(), path, d);
+    CHECK_MSG(ec == 0, "uninterrupted run: exit %d\n%s", ec, out);
+    snprintf(a, sizeof a, "%s/full/summary.json", d);
+    int calls = (int)(t_json_num(a, "counts.flow_calls") + t_json_num(a, "counts.mech_calls"));
+    CHECK(calls >= 6);
+    ec = t_run(out, sizeof out, "HBSIM_CP_SELFKILL=%d %s/coupler run %s --out %s/killed --quiet", calls / 2, t_bin(),
+               path, d);
+    CHECK_MSG(ec == 128 + 9, "killed after call %d of %d: exit %d\n%s", calls / 2, calls, ec, out);
+    ec = t_run(out, sizeof out, "%s/coupler resume %s/killed --quiet", t_bin(), d);
+    CHECK_MSG(ec == 0, "resume: exit %d\n%s", ec, out);
+    snprintf(b, sizeof b, "%s/killed/summary.json", d);
+    CHECK(t_json_num(a, "counts.steps") == t_json_num(b, "counts.steps"));
+    CHECK(t_json_num(b, "counts.sessions") == 2);
+    static const char *const cols[] = {"BASE_pressure_pa", "TOP_pressure_pa", "settlement_top_max_m"};
+    for (int c = 0; c < 3; c++) {
+        double va[64], vb[64];
+        snprintf(a, sizeof a, "%s/full/history.csv", d);
+        snprintf(b, sizeof b, "%s/killed/history.csv", d);
+        int na = history_column(a, cols[c], va, 64), nb = history_column(b, cols[c], vb, 64);
+        CHECK_INT(na, nb);
+        CHECK(na >= 3);
+        double e = 0.0;
+        for (int i = 0; i < na && i < nb; i++) e = fmax(e, fabs(va[i] - vb[i]));
+        double tol = c < 2 ? 1.0 : 1e-8;
+        t_info("killed after call %d of %d and resumed: %s max diff over %d steps %.2g (tolerance %.0e)", calls / 2,
+               calls, cols[c], na, e, tol);
         CHECK(e <= tol);
     }
 }
