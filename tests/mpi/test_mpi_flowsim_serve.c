@@ -62,6 +62,39 @@ static int history_column(const char *path, const char *col, double *v, int n)
     return rows;
 }
 
+/* Both MPI programs are there (bin-mpi/flowsim, bin-mpi/mechsim) and mpiexec: else a line
+ * says what is missing and the caller skips. */
+static int both_mpi_programs(void)
+{
+    if (!*mpiexec()) return 0;
+    char msim[1100];
+    snprintf(msim, sizeof msim, "%s/mechsim", mpi_bin());
+    if (access(msim, X_OK) != 0) { t_info("skipped: no %s (make mpi)", msim); return 0; }
+    return 1;
+}
+
+/* The monitors of two coupled Terzaghi runs (folders da, db) agree step by step within the
+ * coupling tolerances: 1 Pa in the two pressures, 1e-8 m in the settlement (the test below
+ * says why), over the same number (>= 3) of steps. */
+static void monitors_match(const char *da, const char *db, const char *what)
+{
+    static const char *const cols[] = {"BASE_pressure_pa", "TOP_pressure_pa", "settlement_top_max_m"};
+    char a[1200], b[1200];
+    snprintf(a, sizeof a, "%s/history.csv", da);
+    snprintf(b, sizeof b, "%s/history.csv", db);
+    for (int c = 0; c < 3; c++) {
+        double va[64], vb[64];
+        int na = history_column(a, cols[c], va, 64), nb = history_column(b, cols[c], vb, 64);
+        CHECK_INT(na, nb);
+        CHECK(na >= 3);
+        double e = 0.0;
+        for (int i = 0; i < na && i < nb; i++) e = fmax(e, fabs(va[i] - vb[i]));
+        double tol = c < 2 ? 1.0 : 1e-8;
+        t_info("%s: %s max diff over %d steps %.2g (tolerance %.0e)", what, cols[c], na, e, tol);
+        CHECK(e <= tol);
+    }
+}
+
 /* cases/cp-terzaghi.ini to 20 s with persistent workers: head (up to and with [coupling]'s
  * header and workers = persistent) and tail (the rest), a key put between. */
 static int terzaghi(char *head, size_t nh, char *tail, size_t nt)
@@ -123,20 +156,9 @@ TEST(mpi_coupled_terzaghi_with_ranks_flow_2_matches_serial)
     CHECK_MSG(t_run(out, sizeof out, "grep -E 'worker start 1: --(oversubscribe|allow-run-as-root)' %s", a) == 0, "%s",
               out);
     CHECK_MSG(t_run(out, sizeof out, "grep -F 'flowsim serve (MPI, 2 ranks)' %s", a) == 0, "%s", out);
-    static const char *const cols[] = {"BASE_pressure_pa", "TOP_pressure_pa", "settlement_top_max_m"};
-    for (int c = 0; c < 3; c++) {
-        double va[64], vb[64];
-        snprintf(a, sizeof a, "%s/serial/history.csv", d);
-        snprintf(b, sizeof b, "%s/np2/history.csv", d);
-        int na = history_column(a, cols[c], va, 64), nb = history_column(b, cols[c], vb, 64);
-        CHECK_INT(na, nb);
-        CHECK(na >= 3);
-        double e = 0.0;
-        for (int i = 0; i < na && i < nb; i++) e = fmax(e, fabs(va[i] - vb[i]));
-        double tol = c < 2 ? 1.0 : 1e-8;
-        t_info("%s: max diff over %d steps %.2g (tolerance %.0e)", cols[c], na, e, tol);
-        CHECK(e <= tol);
-    }
+    snprintf(a, sizeof a, "%s/serial", d);
+    snprintf(b, sizeof b, "%s/np2", d);
+    monitors_match(a, b, "flow on 2 ranks");
     /* both workers under MPI (ranks_mech = 2 as well, mechsim/mpi_serve.h): the same figures */
     char msim[1100];
     snprintf(msim, sizeof msim, "%s/mechsim", mpi_bin());
@@ -260,11 +282,7 @@ TEST(mpi_flowsim_serve_answers_as_the_serial_serve)
  * workers' logs count the frames: > 0 each way in the first run, 0 in the second. */
 TEST(mpi_coupled_terzaghi_frames_equal_files)
 {
-    const char *mpx = mpiexec();
-    if (!*mpx) return;
-    char msim[1100];
-    snprintf(msim, sizeof msim, "%s/mechsim", mpi_bin());
-    if (access(msim, X_OK) != 0) { t_info("skipped: no %s (make mpi)", msim); return; }
+    if (!both_mpi_programs()) return;
     const char *d = t_tmpdir();
     static char head[65536], tail[65536], scene[140000];
     char path[1024], out[8192], a[1200], b[1200], key[1400];
@@ -321,11 +339,7 @@ TEST(mpi_coupled_terzaghi_frames_equal_files)
  * 1e-8 m; as the test above) and the same steps; the summary counts the two sessions. */
 TEST(mpi_coupled_resume_after_a_kill_matches_the_uninterrupted_run)
 {
-    const char *mpx = mpiexec();
-    if (!*mpx) return;
-    char msim[1100];
-    snprintf(msim, sizeof msim, "%s/mechsim", mpi_bin());
-    if (access(msim, X_OK) != 0) { t_info("skipped: no %s", msim); return; }
+    if (!both_mpi_programs()) return;
     const char *d = t_tmpdir();
     static char head[65536], tail[65536], scene[140000];
     char path[1024], out[8192], a[1200], b[1200], key[1400];
@@ -347,19 +361,7 @@ TEST(mpi_coupled_resume_after_a_kill_matches_the_uninterrupted_run)
     snprintf(b, sizeof b, "%s/killed/summary.json", d);
     CHECK(t_json_num(a, "counts.steps") == t_json_num(b, "counts.steps"));
     CHECK(t_json_num(b, "counts.sessions") == 2);
-    static const char *const cols[] = {"BASE_pressure_pa", "TOP_pressure_pa", "settlement_top_max_m"};
-    for (int c = 0; c < 3; c++) {
-        double va[64], vb[64];
-        snprintf(a, sizeof a, "%s/full/history.csv", d);
-        snprintf(b, sizeof b, "%s/killed/history.csv", d);
-        int na = history_column(a, cols[c], va, 64), nb = history_column(b, cols[c], vb, 64);
-        CHECK_INT(na, nb);
-        CHECK(na >= 3);
-        double e = 0.0;
-        for (int i = 0; i < na && i < nb; i++) e = fmax(e, fabs(va[i] - vb[i]));
-        double tol = c < 2 ? 1.0 : 1e-8;
-        t_info("killed after call %d of %d and resumed: %s max diff over %d steps %.2g (tolerance %.0e)", calls / 2,
-               calls, cols[c], na, e, tol);
-        CHECK(e <= tol);
-    }
+    snprintf(a, sizeof a, "%s/full", d);
+    snprintf(b, sizeof b, "%s/killed", d);
+    monitors_match(a, b, "killed after half its calls and resumed");
 }
