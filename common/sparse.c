@@ -291,6 +291,17 @@ const char *cm_ls_kind_name(cm_ls_kind k)
 #define CPR_LU_FLOPS_ROW 2000
 #define CPR_LU_FILL_MAX 20
 
+/* The factor's own pattern (ilu_fpat_build) dropped: the factor uses A's pattern again. */
+static void ilu_fpat_free(cm_linsolver *s)
+{
+    free(s->fptr); free(s->fcol); free(s->fdiag); free(s->fiperm); free(s->fmap); free(s->fbuf); free(s->fzero);
+    s->fptr = s->fcol = s->fdiag = s->fiperm = NULL;
+    s->fmap = s->fzero = NULL;
+    s->fbuf = NULL;
+    s->f_on = 0;
+    s->fnnz = s->nfz = 0;
+}
+
 static void ilu_free_struct(cm_linsolver *s)
 {
     free(s->bptr); free(s->bcol); free(s->bdiag); free(s->slot2b); free(s->rin);
@@ -315,12 +326,7 @@ static void ilu_free_struct(cm_linsolver *s)
     free(s->amg_pcol);
     s->amg_pcol = NULL;
     s->amg_good = 0;
-    free(s->fptr); free(s->fcol); free(s->fdiag); free(s->fiperm); free(s->fmap); free(s->fbuf); free(s->fzero);
-    s->fptr = s->fcol = s->fdiag = s->fiperm = NULL;
-    s->fmap = s->fzero = NULL;
-    s->fbuf = NULL;
-    s->f_on = 0;
-    s->fnnz = s->nfz = 0;
+    ilu_fpat_free(s);
 }
 
 static void krylov_z_free(cm_linsolver *s)
@@ -423,12 +429,7 @@ static int ilu_build(cm_linsolver *s, const cm_sparse *a)
 static int ilu_fpat_build(cm_linsolver *s)
 {
     const int nbr = s->nbr, bs = s->nb_built * s->nb_built, p = s->ffill;
-    free(s->fptr); free(s->fcol); free(s->fdiag); free(s->fiperm); free(s->fmap); free(s->fbuf); free(s->fzero);
-    s->fptr = s->fcol = s->fdiag = s->fiperm = NULL;
-    s->fmap = s->fzero = NULL;
-    s->fbuf = NULL;
-    s->nfz = 0;
-    s->f_on = 0;
+    ilu_fpat_free(s);
     s->f_dirty = 0;
     long need = s->nnzb;
     if (s->ford || p > 0) {

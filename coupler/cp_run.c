@@ -664,7 +664,6 @@ static int commit_stage(cp_ctx *x, int one_stage)
         rc = cp_rundir_commit(x->rd, &x->pend.rec, x->pend.ckpt);
     }
     if (rc) {
-        x->pend.on = 0;
         char m[3072];
         cp_sfmt(m, sizeof m, "%s", cm_error_msg());
         return cm_error_set_at(__FILE__, __LINE__, rc, "accepting step %ld: %s (the run stays at step %ld, resumable)",

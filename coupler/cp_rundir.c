@@ -844,6 +844,8 @@ int cp_rundir_promote_files(const cp_rundir *d, long n, int k, long session, cp_
     cp_sfmt(f->r_flow, sizeof f->r_flow, "state/flow_%06ld.h5", n);
     cp_sfmt(f->r_sav, sizeof f->r_sav, "mech/mech_%06ld.sav", n);
     cp_rundir_rel(d, f->r_flow, dflow, sizeof dflow);
+    /* made durable by the commit when it is a checkpoint (cp_rundir_commit); until then
+     * published by rename only: atomic for every reader and a killed process */
     CM_TRY(rename_checked(fst, dflow));
     cp_rundir_rel(d, f->r_sav, dsav, sizeof dsav);
     CM_TRY(rename_checked(msav, dsav));
@@ -863,14 +865,6 @@ int cp_rundir_hash_files(const cp_rundir *d, long n, int k, cp_step_files *f)
     CM_TRY(cp_file_fnv(f2m, f->h_f2m));
     CM_TRY(cp_file_fnv(m2f, f->h_m2f));
     return CM_OK;
-}
-
-int cp_rundir_promote(const cp_rundir *d, long n, int k, long session, cp_step_files *f)
-{
-    /* made durable by the commit when it is a checkpoint (cp_rundir_commit); until then
-     * published by rename only: atomic for every reader and a killed process */
-    CM_TRY(cp_rundir_promote_files(d, n, k, session, f));
-    return cp_rundir_hash_files(d, n, k, f);
 }
 
 void cp_rundir_record_hashes(cp_progress *p, const cp_step_files *f)

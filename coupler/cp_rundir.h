@@ -29,7 +29,7 @@
  *    the file names of its step) or that names a file that is missing or differs from the
  *    one accepted; cp_rundir_hist_load() restores history.csv's committed rows exactly
  *    (a row after them, of a step that did not commit, is dropped).
- *  - A step's candidates get new names; cp_rundir_promote() moves the accepted ones in
+ *  - A step's candidates get new names; cp_rundir_promote_files() moves the accepted ones in
  *    (rename); the previous accepted state is deleted (cp_rundir_after_commit) only after
  *    progress.json names the new one, so a SIGKILL anywhere leaves a resumable run: every
  *    commit is atomic (temporary + rename), and a killed process loses nothing the page
@@ -176,10 +176,8 @@ typedef struct {
 
 /* work/flow_N_K_sS.h5 and work/mech_N_K_sS.sav renamed to state/flow_N.h5 and
  * mech/mech_N.sav (made durable, with iteration K's exchange files and history.csv, by a
- * checkpoint: cp_rundir_commit); their hashes. */
-int cp_rundir_promote(const cp_rundir *d, long n, int k, long session, cp_step_files *f);
-/* The same in two halves: the renames (f's names, its hashes empty), then the hashes of
- * the state, the SAV and step n iteration k's exchange files (once those are written). */
+ * checkpoint: cp_rundir_commit): f's names, its hashes empty; then, once step n iteration
+ * k's exchange files are written, the hashes of the state, the SAV and those files. */
 int cp_rundir_promote_files(const cp_rundir *d, long n, int k, long session, cp_step_files *f);
 int cp_rundir_hash_files(const cp_rundir *d, long n, int k, cp_step_files *f);
 /* f's hashes into the record (cp_rundir_record_step does it too). */
