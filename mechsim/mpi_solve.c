@@ -52,6 +52,10 @@ typedef struct {
     MatNullSpace nsp;
     int assembled;
     int pc_valid;           /* linear model: the PC was set up on A as it stands */
+    int eta_fixed;          /* the Krylov tolerance is the caller's (--rtol, -ksp_rtol), not the Newton rule */
+    Vec g, t;               /* the first correction of the last call (the next call's guess) and a work vector */
+    int g_ok;               /* g holds one */
+    int guess_now;          /* the next Krylov solve starts from du (set to the scaled guess) */
 } mwork;
 
 /* What a solve leaves for the next one (mpi_solve.h): the matrices, the KSP with its PC, and
@@ -59,9 +63,10 @@ typedef struct {
 struct ms_mpi_keep {
     int valid, nd, z0, z1, linear, want_P, pc_its0, pc_valid, p_rebuild;
     Mat A, P;
-    Vec R, du;
+    Vec R, du, g;           /* g: the last call's first correction (the next call's guess) */
     KSP ksp;
     MatNullSpace nsp;
+    int g_ok;
     double *mod;            /* K, G, cohesion of the owned zones the matrices were assembled at */
     unsigned char *fixed;   /* nd */
 };
@@ -72,6 +77,7 @@ static void keep_drop(ms_mpi_keep *k)
     if (k->nsp) MatNullSpaceDestroy(&k->nsp);
     if (k->R) VecDestroy(&k->R);
     if (k->du) VecDestroy(&k->du);
+    if (k->g) VecDestroy(&k->g);
     if (k->A) MatDestroy(&k->A);
     if (k->P) MatDestroy(&k->P);
     free(k->mod); free(k->fixed);
@@ -113,6 +119,8 @@ static void mwork_free(mwork *w)
     if (w->nsp) MatNullSpaceDestroy(&w->nsp);
     if (w->R) VecDestroy(&w->R);
     if (w->du) VecDestroy(&w->du);
+    if (w->g) VecDestroy(&w->g);
+    if (w->t) VecDestroy(&w->t);
     if (w->A) MatDestroy(&w->A);
     if (w->P) MatDestroy(&w->P);
 }
@@ -611,6 +619,9 @@ static int create_ksp(const ms_model *m, const ms_mpi_part *p, const ms_mpi_opts
     }
     PTRY(KSPSetNormType(w->ksp, KSP_NORM_UNPRECONDITIONED));
     PTRY(KSPSetTolerances(w->ksp, o && o->rtol > 0 ? o->rtol : 1e-10, 1e-300, PETSC_DEFAULT, 5000));
+    PetscBool user_rtol = PETSC_FALSE;
+    PTRY(PetscOptionsHasName(NULL, NULL, "-ksp_rtol", &user_rtol));
+    w->eta_fixed = (o && o->rtol > 0) || user_rtol == PETSC_TRUE;
     PTRY(KSPGetPC(w->ksp, &pc));
     PTRY(PCSetType(pc, PCGAMG));
     PTRY(KSPSetFromOptions(w->ksp));
@@ -645,12 +656,20 @@ static int p_refresh(ms_model *m, const ms_mpi_part *p, mwork *w)
     return CM_OK;
 }
 
-/* One Krylov solve with the preconditioner as it stands (fresh: set up for this matrix). */
-static int krylov(const ms_mpi_part *p, mwork *w, int fresh, ms_mpi_stats *st, KSPConvergedReason *why, PetscInt *its)
+/* One Krylov solve with the preconditioner as it stands (fresh: set up for this matrix). *its10:
+ * the iterations it took, or with the Newton rule's varying tolerance (newton_eta) the
+ * iterations per 10 decades of residual reduction, so the preconditioner's quality is compared
+ * between solves of different tolerances (linear_solve). */
+static int krylov(const ms_mpi_part *p, mwork *w, int fresh, ms_mpi_stats *st, KSPConvergedReason *why, PetscInt *its,
+                  int *its10)
 {
+    PetscReal bnorm = 0.0, rnorm = 0.0;
+    if (!w->eta_fixed) PTRY(VecNorm(w->R, NORM_2, &bnorm));
     double t0 = cm_wall_s(), c0 = cpu_s();
     PTRY(KSPSetOperators(w->ksp, w->A, w->P ? w->P : w->A));
     PTRY(KSPSetReusePreconditioner(w->ksp, fresh ? PETSC_FALSE : PETSC_TRUE));
+    PTRY(KSPSetInitialGuessNonzero(w->ksp, w->guess_now ? PETSC_TRUE : PETSC_FALSE));
+    w->guess_now = 0;   /* a retry starts from zero */
     PTRY(KSPSetUp(w->ksp));
     ms_mpi_note(p, fresh ? "pc set up" : "pc reused");
     double t1 = cm_wall_s(), c1 = cpu_s();
@@ -658,6 +677,12 @@ static int krylov(const ms_mpi_part *p, mwork *w, int fresh, ms_mpi_stats *st, K
     double t2 = cm_wall_s(), c2 = cpu_s();
     PTRY(KSPGetConvergedReason(w->ksp, why));
     PTRY(KSPGetIterationNumber(w->ksp, its));
+    *its10 = (int)*its;
+    if (!w->eta_fixed) {
+        PTRY(KSPGetResidualNorm(w->ksp, &rnorm));
+        double dec = bnorm > 0 && rnorm > 0 ? log10((double)bnorm / (double)rnorm) : 0.0;
+        if (dec > 0.5) *its10 = (int)lround(10.0 * (double)*its / dec);
+    }
     if (st) {
         st->setup_s += t1 - t0; st->ksp_s += t2 - t1; st->ksp_its += *its; st->ksp_solves++;
         st->setup_cpu_s += c1 - c0; st->ksp_cpu_s += c2 - c1;
@@ -677,23 +702,24 @@ static int linear_solve(ms_model *m, const ms_mpi_part *p, mwork *w, ms_mpi_stat
 {
     KSPConvergedReason why;
     PetscInt its;
+    int n;   /* its, or per 10 decades (krylov) */
     if (w->P && w->p_rebuild) CM_TRY(p_refresh(m, p, w));
     int fresh = w->P ? w->pc_its0 < 0
                      : w->linear ? !w->pc_valid
                                  : !w->pc_reuse || w->pc_its0 < 0 || w->pc_last > 3 * w->pc_its0 + 10;
-    CM_TRY(krylov(p, w, fresh, st, &why, &its));
-    if (why < 0 && !fresh && !w->P) { fresh = 1; CM_TRY(krylov(p, w, 1, st, &why, &its)); }
+    CM_TRY(krylov(p, w, fresh, st, &why, &its, &n));
+    if (why < 0 && !fresh && !w->P) { fresh = 1; CM_TRY(krylov(p, w, 1, st, &why, &its, &n)); }
     if (why < 0 && w->P && w->p_stale) {   /* a stale P failed: the current moduli's, set up afresh */
         CM_TRY(p_refresh(m, p, w));
         fresh = 1;
-        CM_TRY(krylov(p, w, 1, st, &why, &its));
+        CM_TRY(krylov(p, w, 1, st, &why, &its, &n));
     }
-    if (fresh) w->pc_its0 = (int)its;
+    if (fresh) w->pc_its0 = n;
     /* a stale P that costs more than a quarter (and 5) more iterations than right after its
      * set-up is rebuilt by the next linear solve: a GAMG set-up costs ~35 Krylov iterations a
      * rank (docs/scaling.md 3, the 3-D field scene, session 10) */
-    else if (w->P && w->p_stale && its > (5 * w->pc_its0) / 4 + 5) w->p_rebuild = 1;
-    w->pc_last = (int)its;
+    else if (w->P && w->p_stale && n > (5 * w->pc_its0) / 4 + 5) w->p_rebuild = 1;
+    w->pc_last = n;
     w->pc_valid = w->linear;
     if (why < 0) {
         w->pc_its0 = -1;
@@ -701,6 +727,58 @@ static int linear_solve(ms_model *m, const ms_mpi_part *p, mwork *w, ms_mpi_stat
         return cm_error_set_at(__FILE__, __LINE__, CM_NOT_CONVERGED, "the Krylov solve did not converge "
                                "(%s after %d iterations)", KSPConvergedReasons[why], (int)its);
     }
+    return CM_OK;
+}
+
+/* The Krylov tolerance of a Newton correction (inexact Newton: Dembo, Eisenstat & Steihaug
+ * 1982; Eisenstat & Walker 1996). The correction need only bring the unbalanced-force ratio
+ * below its target: a linear solve whose residual falls by eta leaves a ratio of about eta x
+ * the ratio now (exactly so for an elastic tangent), so eta = 1e-2 x target / ratio keeps a
+ * margin of 100 for the max-norm ratio against the 2-norm PETSc tests, bounded by 1e-4
+ * (solve.c's MS_ETA_PLASTIC for a yielding tangent) and 1e-10 (solve.c's elastic tolerance).
+ * A ratio still above the target after the correction costs one more Newton iteration, as it
+ * would after an exact solve of a non-linear tangent. The 3-D field scene's first call
+ * (docs/scaling.md 3, session 11): 1e-10 took ratio 2.3e-13 and 11.7 s of Krylov CPU a rank,
+ * 1e-4 ratio 2.1e-7 and 4.3 s, the exported porosity within 2.1e-8 of the first (the coupling
+ * tolerance is 1e-5). --rtol or -ksp_rtol fix the tolerance instead. */
+#define MS_MPI_ETA_MARGIN 1e-2
+static int newton_eta(mwork *w, double ratio, double target)
+{
+    if (w->eta_fixed) return CM_OK;
+    double eta = ratio > 0 ? MS_MPI_ETA_MARGIN * target / ratio : 1e-4;
+    eta = fmin(1e-4, fmax(1e-10, eta));
+    PTRY(KSPSetTolerances(w->ksp, eta, 1e-300, PETSC_DEFAULT, 5000));
+    return CM_OK;
+}
+
+/* The last call's first correction g as the start of this call's first Krylov solve (a coupled
+ * step's calls differ by the pore pressures of successive coupling iterations, so their first
+ * corrections nearly agree), scaled by the a that minimises |R - a A g|, so the start is never
+ * worse than zero; PETSc's tolerance stays relative to |R| (KSPConvergedDefault), so the
+ * iterations saved are those of the guess's accuracy. */
+static int guess_set(const ms_mpi_part *p, mwork *w)
+{
+    if (!w->g_ok) return CM_OK;
+    if (!w->t) PTRY(VecDuplicate(w->R, &w->t));
+    PTRY(MatMult(w->A, w->g, w->t));
+    PetscScalar tr, tt;
+    PTRY(VecDot(w->R, w->t, &tr));
+    PTRY(VecDot(w->t, w->t, &tt));
+    double a = tt > 0 ? (double)tr / (double)tt : 0.0;
+    if (!(a > 0) || !isfinite(a)) return CM_OK;
+    PTRY(VecCopy(w->g, w->du));
+    PTRY(VecScale(w->du, a));
+    w->guess_now = 1;
+    ms_mpi_note(p, "krylov guess");
+    return CM_OK;
+}
+
+/* The first correction of this call kept as the next call's guess. */
+static int guess_keep(mwork *w)
+{
+    if (!w->g) PTRY(VecDuplicate(w->du, &w->g));
+    PTRY(VecCopy(w->du, w->g));
+    w->g_ok = 1;
     return CM_OK;
 }
 
@@ -771,6 +849,7 @@ int ms_mpi_solve(ms_model *m, const ms_mpi_part *p, const ms_mpi_opts *o, double
             same[1] = q[0] == m->K[z] && q[1] == m->G[z] && q[2] == m->coh[z];
         }
         MPI_Allreduce(MPI_IN_PLACE, same, 2, MPI_INT, MPI_MIN, p->comm);
+        if (same[0] && k->g_ok) { w.g = k->g; k->g = NULL; w.g_ok = 1; }
         /* A non-linear model's operator is its tangent, assembled anew every Newton iteration;
          * the elastic P of an earlier call's moduli (a coupled call changes them by the hydrate
          * saturations, most zones by little or not at all) still preconditions it, so it is
@@ -859,7 +938,12 @@ int ms_mpi_solve(ms_model *m, const ms_mpi_part *p, const ms_mpi_opts *o, double
                 }
                 if (residual(m, p, &w, lam, ratio) != 0) { snprintf(why, sizeof why, "non-finite out-of-balance force"); break; }
             }
-            int lrc = cm_mpi_agree(p->comm, linear_solve(m, p, &w, st));
+            /* the first correction of the call's first sub-step: the last call's as its start */
+            int first = it == 0 && lam_c == 0.0 && dlam == dlam0;
+            int lrc = cm_mpi_agree(p->comm, newton_eta(&w, rr, ratio_target));
+            if (lrc == CM_OK && first) lrc = cm_mpi_agree(p->comm, guess_set(p, &w));
+            if (lrc == CM_OK) lrc = cm_mpi_agree(p->comm, linear_solve(m, p, &w, st));
+            if (lrc == CM_OK && first) lrc = cm_mpi_agree(p->comm, guess_keep(&w));
             if (lrc != CM_OK) {
                 if (lrc < 0) { rc = lrc; goto done; }
                 snprintf(why, sizeof why, "%s", cm_error_msg());
@@ -968,6 +1052,7 @@ int ms_mpi_solve(ms_model *m, const ms_mpi_part *p, const ms_mpi_opts *o, double
             memcpy(k->fixed, w.fixed, (size_t)w.nd);
             k->A = w.A; k->P = w.P; k->R = w.R; k->du = w.du; k->ksp = w.ksp; k->nsp = w.nsp;
             w.A = w.P = NULL; w.R = w.du = NULL; w.ksp = NULL; w.nsp = NULL;
+            k->g = w.g; k->g_ok = w.g_ok; w.g = NULL;
             k->nd = w.nd; k->z0 = p->z0; k->z1 = p->z1; k->linear = w.linear; k->want_P = w.want_P;
             k->pc_its0 = w.pc_its0; k->pc_valid = w.pc_valid; k->p_rebuild = w.p_stale && w.p_rebuild;
             k->valid = 1;

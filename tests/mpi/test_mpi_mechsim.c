@@ -565,7 +565,12 @@ TEST(mpi_serve_answers_and_writes_as_the_serial_serve)
  * stale, mpi_solve.h), with -mechsim_pc_stale 0 by a fresh one of the current moduli. Both
  * must give the serial serve's (direct solver) exported block and results to 1e-9 relative
  * (Krylov tolerance 1e-12), as the test above; the run without the stale P sets GAMG up
- * once a call (the moduli differ), the default one at most as often. */
+ * once a call (the moduli differ), the default one at most as often. A fourth run without
+ * --rtol takes the Newton rule's Krylov tolerance (1e-2 x the ratio target 1e-9 / the ratio
+ * now, mpi_solve.c newton_eta) and starts the second call's solve from the first call's
+ * correction: its equilibrium is the ratio target's, so its displacements may differ from the
+ * exact solve's by about the target times the stiffness's conditioning: 1e-7 relative is
+ * allowed (measured below it by orders); the guess is taken in the second call only. */
 TEST(mpi_serve_stale_preconditioner_across_calls_matches_serial)
 {
     const char *mpx = mpiexec();
@@ -578,9 +583,9 @@ TEST(mpi_serve_stale_preconditioner_across_calls_matches_serial)
     write_f2m16_sat(path, 0.2, 0.0);
     snprintf(path, sizeof path, "%s/f2m-b.h5", d);
     write_f2m16_sat(path, 0.2, 0.005);
-    static const char *const who[3] = {"ser", "mpi", "fresh"};
-    static const char *const how[3] = {"", "", " -mechsim_pc_stale 0"};
-    for (int k = 0; k < 3; k++) {
+    static const char *const who[4] = {"ser", "mpi", "fresh", "newton"};
+    static const char *const how[4] = {"", " --rtol 1e-12", " --rtol 1e-12 -mechsim_pc_stale 0", ""};
+    for (int k = 0; k < 4; k++) {
         for (int c = 0; c < 2; c++) {
             snprintf(path, sizeof path, "%s/call-%c-%s.ini", d, "ab"[c], who[k]);
             snprintf(text, sizeof text, "restore %s/run/mech.sav\nimport %s/f2m-%c.h5\nsolve ratio=1e-9 steps=30\n"
@@ -592,16 +597,17 @@ TEST(mpi_serve_stale_preconditioner_across_calls_matches_serial)
         snprintf(text, sizeof text, "batch %s/call-a-%s.ini\nbatch %s/call-b-%s.ini\nquit\n", d, who[k], d, who[k]);
         t_write_text(in, text);
         if (k == 0) ec = t_run(out, sizeof out, "%s/mechsim serve < %s 2>%s/ser.err", t_bin(), in, d);
-        else ec = t_run(out, sizeof out, "MECHSIM_MPI_MEM=1 %s -n 2 %s/mechsim serve --rtol 1e-12%s < %s 2>%s/%s.err",
+        else ec = t_run(out, sizeof out, "MECHSIM_MPI_MEM=1 %s -n 2 %s/mechsim serve%s < %s 2>%s/%s.err",
                         mpx, mpi_bin(), how[k], in, d, who[k]);
         CHECK_MSG(ec == 0, "%s serve: exit %d\n%s", who[k], ec, out);
         CHECK_MSG(!strncmp(out, "ok\nok\n", 6), "%s serve replies:\n%s", who[k], out);
     }
-    for (int k = 1; k < 3; k++) {
+    for (int k = 1; k < 4; k++) {
         static const char *const f[2] = {"m2f-b", "r-b"};
+        double tol = k == 3 ? 1e-7 : 1e-9;
         for (int i = 0; i < 2; i++) {
-            ec = t_run(out, sizeof out, "%s/exchange diff %s/%s-ser.h5 %s/%s-%s.h5 --rtol 1e-9 --atol 1e-6", t_bin(), d,
-                       f[i], d, f[i], who[k]);
+            ec = t_run(out, sizeof out, "%s/exchange diff %s/%s-ser.h5 %s/%s-%s.h5 --rtol %g --atol 1e-6", t_bin(), d,
+                       f[i], d, f[i], who[k], tol);
             CHECK_MSG(ec == 0, "%s-%s against the serial serve's:\n%s", f[i], who[k], out);
         }
         double *ua, *sa, *ub, *sb;
@@ -612,10 +618,10 @@ TEST(mpi_serve_stale_preconditioner_across_calls_matches_serial)
         read_results(path, &ub, &sb, &nn2, &nz2);
         CHECK_INT(nn2, nn);
         double umax = max_abs(ua, 3 * (size_t)nn), eu = max_diff(ua, ub, 3 * (size_t)nn) / umax;
-        t_info("second call, 2 ranks (%s): displacement rel diff %.2g of %.3g m (tolerance 1e-9)",
-               k == 1 ? "stale preconditioner" : "fresh preconditioner", eu, umax);
+        t_info("second call, 2 ranks (%s): displacement rel diff %.2g of %.3g m (tolerance %g)",
+               k == 1 ? "stale preconditioner" : k == 2 ? "fresh preconditioner" : "Newton rule and guess", eu, umax, tol);
         CHECK(umax > 1e-4);
-        CHECK(eu <= 1e-9);
+        CHECK(eu <= tol);
         free(ua); free(sa); free(ub); free(sb);
     }
     /* the set-ups (MECHSIM_MPI_MEM's notes): the moduli differ, so the fresh run sets up twice */
@@ -627,4 +633,10 @@ TEST(mpi_serve_stale_preconditioner_across_calls_matches_serial)
     t_info("GAMG set-ups on rank 0 over the two calls: %ld with the stale preconditioner, %ld without", n[1], n[2]);
     CHECK(n[2] >= 2);
     CHECK(n[1] >= 1 && n[1] <= n[2]);
+    /* the guess (with any tolerance): none in the first call (no correction before it), one in
+     * the second */
+    for (int k = 1; k < 4; k++) {
+        t_run(out, sizeof out, "grep -c 'rank 0 krylov guess' %s/%s.err", d, who[k]);
+        CHECK_MSG(strtol(out, NULL, 10) == 1, "%s: %s Krylov guesses over the two calls, expected 1", who[k], out);
+    }
 }
