@@ -15,7 +15,10 @@
  * is KSPCG when every material is elastic (or plasticity = false; the tangent is then
  * symmetric), else right-preconditioned KSPGMRES (non-associated Mohr-Coulomb), with PCGAMG;
  * the PETSc options database overrides both (-ksp_type, -pc_type hypre, -ksp_rtol ...).
- * The relative tolerance is on the unpreconditioned residual. An elastic stiffness is
+ * The relative tolerance is on the unpreconditioned residual: the caller's (--rtol,
+ * -ksp_rtol), or by default each Newton correction's own, 1e-2 x the ratio target / the ratio
+ * now within [1e-10, 1e-4] (inexact Newton); a call's first solve starts from the last call's
+ * first correction, scaled to minimise the residual (mpi_solve.c newton_eta, guess_set). An elastic stiffness is
  * declared SPD (MAT_SPD: GAMG's eigenvalue estimates take CG; -mechsim_spd 0 does not). A non-linear model's tangent
  * is preconditioned by GAMG on the ELASTIC stiffness of the zones' current moduli (assembled
  * once a solve, SPD, set up once; -mechsim_pc_elastic 0: GAMG on the tangent itself, reused
@@ -48,7 +51,7 @@ int ms_mpi_keep_create(ms_mpi_keep **out);
 void ms_mpi_keep_free(ms_mpi_keep *k);
 
 typedef struct {
-    double rtol;        /* KSP relative tolerance (<= 0: 1e-10) */
+    double rtol;        /* KSP relative tolerance (<= 0: the Newton rule above) */
     ms_mpi_keep *keep;  /* NULL: nothing kept */
 } ms_mpi_opts;
 
