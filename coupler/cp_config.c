@@ -195,6 +195,8 @@ int cp_config_read(const char *scene_path, int scheme_override, const char *mesh
     TRY(cm_get_choice_opt(cs, "keep_iterations", keepi, 0, &c->keep_iter_all));
     TRY(cm_get_int_opt(cs, "checkpoint_steps", 0, 1000000000, 0, &c->ckpt_steps));
     TRY(cm_get_double_opt(cs, "checkpoint_interval_s", &(cm_range){0.0, 1e9, 0, 0}, 10.0, &c->ckpt_wall_s));
+    static const char *const sfiles[] = {"checkpoints", "every_step", NULL};
+    TRY(cm_get_choice_opt(cs, "state_files", sfiles, 0, &c->state_every_step));
     static const char *const mres[] = {"outputs", "every_step", NULL};
     TRY(cm_get_choice_opt(cs, "mech_results", mres, 0, &c->mech_results_every));
     {   /* [output] times_s | times_d (flowsim validates them: fs_model.c): the steps that

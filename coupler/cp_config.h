@@ -22,6 +22,11 @@
              kept until the next one) every checkpoint_steps steps (0: off), once
              checkpoint_interval_s of wall time passed since the last, at the last step and at
              the end of a session (coupler/cp_rundir.h; 1 step or 0 s: every step)
+             state_files = checkpoints | every_step (checkpoints): with persistent serial
+             workers the accepted step's flow state and model stay in the workers' memory and
+             are written (state/, mech/) only at the checkpoints, which are then the commits
+             (progress.json); every_step: written and committed every step, as spawn workers
+             and MPI workers always do (docs/architecture.md 10)
              mech_results = outputs | every_step (outputs): the accepted iteration's mechanics
  *             fields (step_N/iter_K/mech_results.h5, the mechanics of `exchange xdmf RUN`) in
  *             the steps that reach a time of [output] times_s | times_d and in the last step,
@@ -92,6 +97,7 @@ typedef struct {
     int keep_iter_all;             /* keep_iterations = all (1) | accepted (0; coupler/cp_iterfiles.h) */
     long ckpt_steps;               /* checkpoint_steps: a durable checkpoint every N accepted steps (0: by wall only) */
     double ckpt_wall_s;            /* checkpoint_interval_s: ... or once this much wall time passed since the last */
+    int state_every_step;          /* state_files = every_step (1) | checkpoints (0) */
     int mech_results_every;        /* mech_results = every_step (1) | outputs (0) */
     int n_out;                     /* [output] times_s | times_d (s), increasing */
     double out_times[CP_MAX_OUT];

@@ -393,7 +393,7 @@ int cp_worker_finish(cp_worker *w, double limit_s, char *reply, int n, cp_proc_r
         long code = !strncmp(reply, "error ", 6) ? strtol(reply + 6, &end, 10) : 0;
         res->exit_code = code > 0 && code < 256 ? (int)code : 1;
         if (end && *end == ' ') memmove(reply, end + 1, strlen(end + 1) + 1);
-        worker_kill(w);
+        if (!w->keep_on_error) worker_kill(w);
     }
     if (env_long("HBSIM_CP_SELFKILL") == w->call) raise(SIGKILL);
     return CM_OK;

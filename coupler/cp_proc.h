@@ -43,8 +43,8 @@ int cp_proc_run(char *const argv[], const char *log_path, double limit_s, long *
  * line and waits for the one-line reply (ok | error CODE MESSAGE) within limit_s; the
  * result is reported as cp_proc_run() reports a child: exit_code 0 for ok, CODE for an
  * error reply, -1 with the signal when the worker died (EOF), timed_out when the limit
- * passed. After anything but ok the worker has been killed and reaped; the next call
- * starts it again. The worker is started by the first call. */
+ * passed. After anything but ok the worker has been killed and reaped (an `error` reply:
+ * unless keep_on_error is set); the next call starts it again. The worker is started by the first call. */
 typedef struct {
     char *argv[10];   /* malloc'ed copies (mpiexec, its options, the program, serve, the scene) */
     char log[4096];
@@ -56,6 +56,8 @@ typedef struct {
     long call;        /* the number of the call in progress (cp_worker_send) */
     double t_call;    /* when it was sent */
     int dead;         /* its command could not be sent */
+    int keep_on_error; /* an `error` reply leaves the worker running (the caller's choice: a worker
+                          holding state in memory that a failed call did not change) */
     char *frame;      /* the frame of the last reply (exchange/cmdline.h), until taken; NULL: none */
     size_t frame_len;
     char *summary;    /* the summary text of the last reply (`--summary -`), until taken; NULL: none */

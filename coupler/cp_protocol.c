@@ -31,6 +31,18 @@ struct cp_protocol {
     int transient;       /* the last failure: a child killed by a signal or over its time limit */
     long calls;          /* launches and worker calls of this run (cp_proc.h: the test hooks' numbering) */
     int save_sent;       /* a flow `save` is in progress (cp_protocol_flow_save_begin) */
+    /* state_files = checkpoints (cp_protocol_in_memory): the accepted step's flow state and
+     * model stay in the workers' memory. flow_mem, mech_mem: the worker's start
+     * (cp_worker.starts) in which it took the accepted state (0: it holds none); *_accept:
+     * the worker's last call ended the step just accepted, so its next call accepts that
+     * end first (--accept, the batch's `accept`); lost: a call needed the accepted state of
+     * a worker that has ended since, and the state is not on disk either */
+    int mem;
+    long flow_mem, mech_mem;
+    long flow_live, mech_live; /* the worker's start of its last successful call (its kept end state, its model) */
+    int flow_accept, mech_accept;
+    int lost;
+    long starts_before;  /* worker starts of the sessions this command went back from (cp_protocol_carry_set) */
     char save_path[CP_PATHN];
     /* summaries on the workers' channel (`--summary -`): the texts of the last flow call and
      * of the last mechanics call with an import, written to logs/ once the step is accepted
@@ -97,6 +109,10 @@ int cp_protocol_create(const cp_config *c, const char *run, const char *scene, c
     cp_sfmt(pr->flowsim, sizeof pr->flowsim, "%s/flowsim", c->bin_dir);
     cp_sfmt(pr->mechsim, sizeof pr->mechsim, "%s/mechsim", c->bin_dir);
     pr->defer_save = c->workers == CP_WORKERS_PERSISTENT && !strpbrk(run, " \t\r\n");
+    /* MPI workers keep the files of every step (their serve lines have no accepted state:
+     * flowsim/mpi_serve.c); so do granularity = newton (an iterate file per call) and
+     * state_files = every_step */
+    pr->mem = pr->defer_save && !c->ranks_flow && !c->ranks_mech && !c->newton_granular && !c->state_every_step;
     int rc = CM_OK;
     if (access(pr->flowsim, X_OK) != 0)
         rc = cm_error_set_at(__FILE__, __LINE__, CM_ERR_IO, "program %s not found (or not executable)", pr->flowsim);
@@ -134,7 +150,42 @@ int cp_protocol_workers_setup(cp_protocol *pr)
                                       : cp_worker_init(&pr->wm, ma, ml, &pr->calls);
     if (rc) { cp_worker_free(&pr->wf); return rc; }
     pr->workers_up = 1;
+    /* a failed call leaves the accepted state in the workers as it was (flowsim/main.c
+     * serve, mechsim/batch.h `accept`): a retry needs the workers that hold it */
+    pr->wf.keep_on_error = pr->wm.keep_on_error = pr->mem;
     return CM_OK;
+}
+
+int cp_protocol_in_memory(const cp_protocol *pr) { return pr && pr->mem; }
+int cp_protocol_lost(const cp_protocol *pr) { return pr && pr->lost; }
+void cp_protocol_carry_get(const cp_protocol *pr, long *calls, long *starts)
+{
+    *calls = pr ? pr->calls : 0;
+    *starts = cp_protocol_worker_starts(pr);
+}
+void cp_protocol_carry_set(cp_protocol *pr, long calls, long starts)
+{
+    if (!pr) return;
+    pr->calls = calls;
+    pr->starts_before = starts;
+}
+
+/* The worker still runs in the start in which it took the accepted state. */
+static int holds(const cp_worker *w, long mem) { return mem > 0 && w->pid > 0 && w->starts == mem; }
+
+void cp_protocol_step_accepted(cp_protocol *pr, int saved)
+{
+    if (!pr->mem) return;
+    pr->flow_accept = pr->mech_accept = !saved; /* a checkpoint's saves accepted it already */
+}
+
+/* A call that needs the accepted state of a worker that no longer holds it, and the state
+ * is not on disk: the run must go back to its last checkpoint (cp_run.c). */
+static int lost_state(cp_protocol *pr, const char *who, const char *what, long n)
+{
+    pr->lost = 1;
+    CM_FAIL(CM_ERR_IO, "%s ended, and with it the accepted %s of step %ld, which was in its memory only "
+            "(state_files = checkpoints: written at the checkpoints)", who, what, n - 1);
 }
 
 /* Persistent mechsim keeps the model of the last call: the SAV is written by a separate
@@ -154,7 +205,7 @@ int cp_protocol_flow_kept(const cp_protocol *pr) { return pr->flow_kept; }
 void cp_protocol_forget_kept(cp_protocol *pr) { pr->flow_kept = 0; }
 long cp_protocol_worker_starts(const cp_protocol *pr)
 {
-    return pr && pr->workers_up ? pr->wf.starts + pr->wm.starts : 0;
+    return pr ? pr->starts_before + (pr->workers_up ? pr->wf.starts + pr->wm.starts : 0) : 0;
 }
 long cp_protocol_sav_saves(const cp_protocol *pr) { return pr ? pr->saves_deferred : 0; }
 long cp_protocol_state_saves(const cp_protocol *pr) { return pr ? pr->flow_saves : 0; }
@@ -366,6 +417,15 @@ int cp_protocol_flow(cp_protocol *pr, const cp_flow_call *fc, cp_progress *acc)
     a.to_s = fc->t_to;
     a.save = fc->state_out;
     a.state = fc->state_in;
+    int state_arg = fc->state_in && *fc->state_in;
+    if (pr->mem && state_arg) {
+        /* the accepted state from the worker's memory (the end state its last call kept, when
+         * that ended the step just accepted); after the worker ended, the file when the step
+         * it names is a checkpoint's */
+        if (pr->flow_accept && holds(&pr->wf, pr->flow_live)) { a.accept = 1; a.state = "-"; }
+        else if (!pr->flow_accept && holds(&pr->wf, pr->flow_mem)) a.state = "-";
+        else if (!fc->state_on_disk) return lost_state(pr, "the flow worker (flowsim serve)", "flow state", fc->n);
+    }
     a.mech = fc->m2f_blk ? "-" : fc->m2f_in;
     a.export_path = fc->f2m_out ? "-" : fc->f2m;
     a.scheme = cp_scheme_name(c->scheme);
@@ -386,7 +446,15 @@ int cp_protocol_flow(cp_protocol *pr, const cp_flow_call *fc, cp_progress *acc)
     pr->flow_kept = 0;
     char what[96];
     cp_sfmt(what, sizeof what, "the flow_to_mech frame of step %ld iteration %d", fc->n, fc->k);
-    CM_TRY(launch(pr, &v, log, a.summary, "flowsim", &ci, acc, fc->m2f_blk, fc->f2m_out, what, 0));
+    int lrc = launch(pr, &v, log, a.summary, "flowsim", &ci, acc, fc->m2f_blk, fc->f2m_out, what, 0);
+    if (pr->mem) {
+        /* --accept is done at the call's start, whatever its outcome; a file read becomes
+         * the accepted state too */
+        if (a.accept || (!lrc && state_arg)) pr->flow_mem = pr->wf.starts;
+        if (state_arg) pr->flow_accept = 0;
+        if (!lrc) pr->flow_live = pr->wf.starts;
+    }
+    CM_TRY(lrc);
     pr->flow_kept = a.defer_save && pr->via_worker && !c->newton_granular;
     pr->flow_converged = ci.flow_converged;
     acc->w_flow += ci.wall_compute;
@@ -428,8 +496,25 @@ int cp_protocol_mech(cp_protocol *pr, const cp_mech_call *mc, cp_progress *acc, 
     if (pr->cfg->mech_ratio > 0) cp_sfmt(ratio, sizeof ratio, " ratio=%.6g", pr->cfg->mech_ratio);
     int l = cp_sfmt(text, sizeof text, "; FLAC3D.INI - mechanics call of step %ld, iteration %d (written by the coupler)\n",
                  mc->n, mc->k);
-    if (mc->sav_in) l += cp_sfmt(text + l, sizeof text - (size_t)l, "restore %s\n", mc->sav_in);
-    else l += cp_sfmt(text + l, sizeof text - (size_t)l, "; the model of the accepted iteration, kept by mechsim serve\n");
+    /* state_files = checkpoints: the accepted model from the worker's memory (`restore -`,
+     * after an `accept` of the model its last batch left when that ended the step just
+     * accepted); after the worker ended, the SAV when it is a checkpoint's. A checkpoint's
+     * save (no sav_in) accepts and writes the model of the worker's last batch. */
+    int live = pr->mem && holds(&pr->wm, pr->mech_live), accept = 0;
+    if (pr->mem && (mc->sav_in ? pr->mech_accept && live : 1)) {
+        if (!live) return lost_state(pr, "the mechanics worker (mechsim serve)", "model", mc->n + 1);
+        accept = 1;
+        l += cp_sfmt(text + l, sizeof text - (size_t)l, "accept ; the model the last batch left: the accepted step's\n");
+    }
+    if (pr->mem && mc->sav_in && (accept || holds(&pr->wm, pr->mech_mem)))
+        l += cp_sfmt(text + l, sizeof text - (size_t)l, "restore -\n");
+    else if (pr->mem && mc->sav_in && !mc->sav_on_disk)
+        return lost_state(pr, "the mechanics worker (mechsim serve)", "model", mc->n);
+    else if (pr->mem && mc->sav_in) {
+        l += cp_sfmt(text + l, sizeof text - (size_t)l, "restore %s\naccept\n", mc->sav_in);
+        accept = 1;
+    } else if (mc->sav_in) l += cp_sfmt(text + l, sizeof text - (size_t)l, "restore %s\n", mc->sav_in);
+    else if (!pr->mem) l += cp_sfmt(text + l, sizeof text - (size_t)l, "; the model of the accepted iteration, kept by mechsim serve\n");
     /* `-`: the block passed in memory (exchange/xblock.h; mechsim serve's frames) */
     const char *f2m = mc->f2m_blk ? "-" : mc->f2m, *m2f = mc->m2f_out ? "-" : mc->m2f;
     if (f2m) l += cp_sfmt(text + l, sizeof text - (size_t)l, "import %s\nsolve%s\n", f2m, ratio);
@@ -463,6 +548,12 @@ int cp_protocol_mech(cp_protocol *pr, const cp_mech_call *mc, cp_progress *acc, 
     char fwhat[96];
     cp_sfmt(fwhat, sizeof fwhat, "the mech_to_flow frame of step %ld iteration %d", mc->n, mc->k);
     int rc = launch(pr, &v, log, b.summary, "mechsim", &ci, acc, mc->f2m_blk, mc->m2f_out, fwhat, mc->f2m ? 1 : -1);
+    if (pr->mem) {
+        /* `accept` runs first, whatever the batch's outcome (a bad line stops the run) */
+        if (accept && pr->wm.pid > 0) pr->mech_mem = pr->wm.starts;
+        if (accept) pr->mech_accept = 0;
+        if (!rc) pr->mech_live = pr->wm.starts;
+    }
     /* RUN/FLAC3D.INI -> the batch file of the call that saves a step's model (or of the last,
      * final call), and of a failed call: not of every iteration (a link and a rename each) */
     size_t lr = strlen(pr->run);
@@ -483,8 +574,10 @@ int cp_protocol_mech(cp_protocol *pr, const cp_mech_call *mc, cp_progress *acc, 
 int cp_protocol_flow_save_begin(cp_protocol *pr, long n, int k, long session, cp_progress *acc)
 {
     char line[CP_PATHN + 32];
+    /* the kept end state of the worker's last call, which becomes its accepted state */
+    if (pr->mem && !holds(&pr->wf, pr->flow_live)) return lost_state(pr, "the flow worker (flowsim serve)", "flow state", n + 1);
     cp_sfmt(pr->save_path, sizeof pr->save_path, "%s/work/flow_%06ld_%02d_s%ld.h5", pr->run, n, k, session);
-    ex_flow_save a = {pr->save_path, 1};
+    ex_flow_save a = {pr->save_path, 1, 0};
     ex_argv v;
     CM_TRY(ex_flow_save_argv(&a, &v));
     CM_TRY(ex_argv_line(&v, 0, line, sizeof line));
@@ -506,9 +599,13 @@ int cp_protocol_flow_save_end(cp_protocol *pr, cp_progress *acc)
     acc->w_io += cm_wall_s() - t0;
     pr->flow_saves++;
     pr->flow_kept = 0;
-    if (!rc && (res.timed_out || res.exit_code != 0))
+    if (pr->mem && !rc && res.exit_code == 0 && !res.timed_out) pr->flow_mem = pr->wf.starts;
+    if (!rc && (res.timed_out || res.exit_code != 0)) {
+        /* killed or over its time: transient, as a call's (the step is retried) */
+        pr->transient = res.timed_out || res.exit_code < 0;
         rc = cm_error_set_at(__FILE__, __LINE__, CM_ERR_IO, "flowsim serve could not save %s: %s (log %s)",
                              pr->save_path, reply[0] ? reply : "no reply", pr->wf.log);
+    }
     return rc;
 }
 

@@ -65,6 +65,24 @@ int cp_protocol_deferring(const cp_protocol *pr);
  * fails with CM_ERR_FORMAT naming the call. */
 int cp_protocol_pipe(const cp_protocol *pr);
 
+/* state_files = checkpoints with serial persistent workers (cp_config.h): the accepted step's
+ * flow state and model stay in the workers' memory (flowsim serve's --accept and `--state
+ * -`, mechsim's batch `accept` and `restore -`), written only by the saves of a checkpoint
+ * (cp_protocol_flow_save_begin and a mechanics call without sav_in: they accept what the
+ * workers' last calls ended with). After a step is accepted without those saves,
+ * cp_protocol_step_accepted(pr, 0): the workers' next calls accept it first (with the
+ * saves: 1). An `error` reply leaves a worker running; a worker that ended has lost its
+ * accepted state: its next call starts from the file the call names if that is on disk
+ * (state_on_disk, sav_on_disk), else fails with CM_ERR_IO and cp_protocol_lost() set (the
+ * run goes back to its last checkpoint). cp_protocol_carry_get / _set: the test hooks' call
+ * count and the worker starts, carried into the session that goes back (its summary counts
+ * them all). */
+int cp_protocol_in_memory(const cp_protocol *pr);
+void cp_protocol_step_accepted(cp_protocol *pr, int saved);
+int cp_protocol_lost(const cp_protocol *pr);
+void cp_protocol_carry_get(const cp_protocol *pr, long *calls, long *starts);
+void cp_protocol_carry_set(cp_protocol *pr, long calls, long starts);
+
 /* The last failed call was a child killed by a signal or over its time limit. */
 int cp_protocol_transient(const cp_protocol *pr);
 void cp_protocol_clear_transient(cp_protocol *pr);
@@ -95,6 +113,8 @@ typedef struct {
     double t_to, dt;
     const char *state_in, *m2f_in, *state_out, *f2m, *iterate;
     int write_now;   /* persistent workers: write the state now rather than keep it for a `save` */
+    int state_on_disk; /* state_in is on disk (a checkpoint's): cp_protocol_in_memory() passes it when the
+                          worker no longer holds the accepted state */
     /* cp_protocol_pipe(): the exchange in memory over the worker's socket (exchange/xblock.h):
      * m2f_blk (not NULL) is sent as a frame for `--mech -` (m2f_in is then ignored), and
      * f2m_out (not NULL) receives the decoded, validated flow_to_mech block of `--export -`
@@ -116,6 +136,7 @@ typedef struct {
     const char *logdir;
     const char *sav_in, *f2m, *m2f, *sav_out, *results;
     const ex_xblock *f2m_blk;   /* as cp_flow_call's: the batch's `import -` and `export -` */
+    int sav_on_disk;            /* sav_in is on disk (as cp_flow_call's state_on_disk) */
     ex_xblock **m2f_out;
 } cp_mech_call;
 int cp_protocol_mech(cp_protocol *pr, const cp_mech_call *mc, cp_progress *acc, cp_call_info *ci, char *summary,

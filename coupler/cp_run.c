@@ -70,6 +70,9 @@ typedef struct {
     int tau_step_cell;
     xfile xf_f2m, xf_m2f;                       /* the last flow_to_mech and mech_to_flow validated */
     int flow_converged;  /* the last flow call met its tolerances (granularity = newton: may be 0) */
+    long disk_step;      /* the accepted step whose flow state and SAV are on disk (state_files = checkpoints:
+                            the last checkpoint's; cp_protocol_in_memory) */
+    int rollback;        /* the session failed because a worker lost the accepted state (cp_protocol_lost) */
     int mres_step;       /* the step in progress writes its mechanics results (mech_results) */
     double rate;         /* the last ratio of two successive coupling residuals (NAN: none yet) */
     /* the exchange in memory (piped(): exchange/xblock.h): the last flow_to_mech and
@@ -81,6 +84,7 @@ typedef struct {
      * computes (accept_step, commit_rest; cp_protocol_overlap_set) */
     struct {
         int on, ckpt, blocks;
+        int commit;              /* progress.json is written (0: state_files = checkpoints between them) */
         int stage;               /* commit_stage(): the next of its two stages */
         long n;
         int k;
@@ -244,7 +248,7 @@ static int flow_call(cp_ctx *x, long n, int k, const char *logdir, int attempt, 
     const int pipe = piped(x);
     ex_xblock *got = NULL;
     const cp_flow_call fc = {n, k, attempt, logdir, t_to, dt, state_in, m2f_in, state_out, f2m, iterate, write_now,
-                             pipe ? x->b_in : NULL, pipe ? &got : NULL};
+                             x->pg.step == x->disk_step, pipe ? x->b_in : NULL, pipe ? &got : NULL};
     int rc = cp_protocol_flow(x->pr, &fc, &x->pg);
     x->transient = cp_protocol_transient(x->pr);
     /* the last step's commit runs in stages while the workers compute (accept_step): its
@@ -273,7 +277,7 @@ static int mech_call(cp_ctx *x, long n, int k, const char *logdir, int attempt, 
     const int pipe = piped(x) && f2m && m2f;
     ex_xblock *got = NULL;
     const cp_mech_call mc = {n, k, attempt, logdir, sav_in, f2m, m2f, sav_out, results,
-                             pipe ? x->b_f2m : NULL, pipe ? &got : NULL};
+                             pipe ? x->b_f2m : NULL, x->pg.step == x->disk_step, pipe ? &got : NULL};
     char js[PATHN];
     int rc = cp_protocol_mech(x->pr, &mc, &x->pg, ci, js, sizeof js);
     x->transient = cp_protocol_transient(x->pr);
@@ -308,6 +312,8 @@ typedef struct {
     char ms_json[PATHN];
     char fs_json[PATHN];       /* the accepted iteration's flowsim summary */
     int saved;                 /* the accepted iteration wrote its SAV itself (no deferred save) */
+    int ckpt;                  /* the step's flow state and SAV are written (promoted to state/ and mech/):
+                                  every step, or (cp_protocol_in_memory) a checkpoint's only */
 } step_out;
 
 /* Persistent workers keep an iteration's flow state and model and write them once the step
@@ -453,7 +459,9 @@ static int step_iterate(cp_ctx *x, long n, double t0, double dt, int attempt, st
             CM_TRY(read_fields(m2f_in, 2, names, out, NULL, nc));
         }
         if (k == 0 && c->predictor_linear) CM_TRY(predict_first(x, n, dt, m2f_in, sizeof m2f_in));
-        int last = deferring(x) && !ng && c->scheme != CP_TIME_STEP && predict_last(&is, k, x->rate);
+        /* (with the state in the workers' memory the saves are a checkpoint's: not guessed) */
+        int last = deferring(x) && !ng && c->scheme != CP_TIME_STEP && !cp_protocol_in_memory(x->pr) &&
+                   predict_last(&is, k, x->rate);
         int rc = flow_call(x, n, k, logdir, attempt, t_to, dt, state_in, m2f_in, fst, f2m, k > 0 ? fst_prev : NULL,
                            last);
         cp_sfmt(so->fs_json, sizeof so->fs_json, "%s/a%d_i%02d_flow.json", logdir, attempt, k); /* flow_call's */
@@ -570,11 +578,14 @@ static int step_attempt(cp_ctx *x, long n, double t0, double dt, int attempt, st
 {
     int defer = deferring(x);
     int rc = step_iterate(x, n, t0, dt, attempt, so);
+    /* state_files = checkpoints: the workers keep the accepted state in memory, and only a
+     * checkpoint (cp_rundir_checkpoint_due: the cadence, the last step) writes it */
+    so->ckpt = !cp_protocol_in_memory(x->pr) || cp_rundir_checkpoint_due(x->rd, &x->cfg, n, t0 + dt);
     /* flowsim serve kept the flow state of the step's accepted (its last) iteration: its
      * save is sent first, so that it writes while mechsim writes the SAV below */
-    int flow_save = !rc && cp_protocol_flow_kept(x->pr);
+    int flow_save = !rc && so->ckpt && cp_protocol_flow_kept(x->pr);
     if (flow_save) rc = cp_protocol_flow_save_begin(x->pr, n, so->k_acc, x->pg.sessions, &x->pg);
-    if (!rc && defer && !so->saved) {
+    if (!rc && defer && !so->saved && so->ckpt) {
         char logdir[PATHN], msav[PATHN], keep[sizeof x->msg_extra];
         cp_sfmt(logdir, sizeof logdir, "%s/logs/step_%06ld", x->run, n);
         cp_sfmt(msav, sizeof msav, "%s/work/mech_%06ld_%02d_s%ld.sav", x->run, n, so->k_acc, x->pg.sessions);
@@ -586,6 +597,7 @@ static int step_attempt(cp_ctx *x, long n, double t0, double dt, int attempt, st
     if (flow_save) {
         int rc2 = cp_protocol_flow_save_end(x->pr, &x->pg); /* awaited whatever the SAV's fate */
         if (!rc) rc = rc2;
+        if (rc2) x->transient = cp_protocol_transient(x->pr);
     }
     cp_protocol_forget_kept(x->pr);
     /* the accepted iteration's summaries, when they came on the workers' channel */
@@ -656,6 +668,10 @@ static int commit_stage(cp_ctx *x, int one_stage)
     /* history.csv's row (not synced): the checkpoint makes it durable with the step's files */
     const cm_io atomic_only = {0, NULL};
     if (!rc) rc = cp_rundir_hist_write_io(x->rd, &atomic_only);
+    if (!rc && !x->pend.commit) { /* between checkpoints (state in memory): no record names this step */
+        if (c->keep_last) cp_rundir_keep_last(x->rd, n, k, c->max_iter);
+        return CM_OK;
+    }
     if (!rc) rc = cp_rundir_hash_files(x->rd, n, k, &x->pend.sf);
     if (!rc) {
         cp_rundir_record_hashes(&x->pend.rec, &x->pend.sf);
@@ -715,8 +731,13 @@ static int accept_step(cp_ctx *x, long n, double t, double dt, double dt_next, c
      * them), the record of the step taken; the rest of the commit (commit_rest) runs while
      * the next call's worker computes, or at once without persistent workers */
     cp_step_files sf;
-    CM_TRY(cp_rundir_promote_files(x->rd, n, k, p->sessions, &sf));
-    cp_rundir_empty_work(x->rd);
+    const int mem = cp_protocol_in_memory(x->pr);
+    if (so->ckpt) {
+        CM_TRY(cp_rundir_promote_files(x->rd, n, k, p->sessions, &sf));
+        cp_rundir_empty_work(x->rd);
+        x->disk_step = n;
+    } else CM_TRY(cp_rundir_step_names(x->rd, n, k, &sf)); /* in the workers' memory only: no files */
+    cp_protocol_step_accepted(x->pr, so->ckpt);
     x->pend.before = *p;
     cp_rundir_record_step(x->rd, p, &sf, n, t, dt_next);
     p->res_final = c->scheme == CP_TIME_STEP ? NAN : fmax(so->r_phi / c->tol_phi, so->r_p / c->tol_p_pa);
@@ -726,7 +747,8 @@ static int accept_step(cp_ctx *x, long n, double t, double dt, double dt_next, c
     x->pend.k = k;
     /* every step commits atomically; at the cadence of [coupling] checkpoint_steps |
      * checkpoint_interval_s it is also a durable checkpoint (coupler/cp_rundir.h) */
-    x->pend.ckpt = cp_rundir_checkpoint_due(x->rd, c, n, t);
+    x->pend.ckpt = mem ? so->ckpt : cp_rundir_checkpoint_due(x->rd, c, n, t);
+    x->pend.commit = so->ckpt;
     x->pend.blocks = piped(x);
     x->pend.f2m = x->pend.blocks ? x->b_f2m : NULL; /* the next flow call replaces b_f2m */
     if (x->pend.blocks) x->b_f2m = NULL;
@@ -917,6 +939,7 @@ static int loop(cp_ctx *x)
             dt = dtn;
         }
         if (rc != CM_OK) {
+            x->rollback = cp_protocol_lost(x->pr);
             if (!so.diverged && c->scheme != CP_JACOBIAN && (rc == CM_NOT_CONVERGED || rc == CM_OUT_OF_RANGE)) {
                 divergence_message(x, x->tau_step > 1 ? "the step failed at every step length tried: the split diverges "
                                                "for tau > 1" : "the step failed after the retries");
@@ -1027,6 +1050,29 @@ static int copy_scene_files(const char *scene, const char *run)
     return rc;
 }
 
+/* A worker that ended took the accepted state it held in memory with it (state_files =
+ * checkpoints, cp_protocol_lost): the session has ended as failed at its last checkpoint
+ * (finish: cp_rundir_back_to_commit), and the run goes on from there as `coupler resume`
+ * would, with new workers, up to CP_ROLLBACKS times in one command; calls: the test hooks'
+ * count so far (cp_proc.h), carried on. */
+#define CP_ROLLBACKS 3
+typedef struct { long calls, starts; } carry;
+static int run_resume(const char *run_dir, int quiet, int rollbacks, const carry *cr);
+
+static int go_back(const char *run_dir, int quiet, int rollbacks, const carry *cr, int rc)
+{
+    char msg[4096];
+    cp_sfmt(msg, sizeof msg, "%s", cm_error_msg());
+    if (rollbacks > CP_ROLLBACKS)
+        return cm_error_set_at(__FILE__, __LINE__, rc, "%s; the run went back to its last checkpoint %d times in this "
+                               "command and stops there (`coupler resume %s` goes on from it)", msg, CP_ROLLBACKS,
+                               run_dir);
+    if (!quiet)
+        fprintf(stderr, "coupler: %s; back to the last checkpoint (%d of at most %d), as `coupler resume` would\n", msg,
+                rollbacks, CP_ROLLBACKS);
+    return run_resume(run_dir, quiet, rollbacks, cr);
+}
+
 int cp_run_start(const cp_run_args *a)
 {
     cp_ctx *x = ctx_new(a->run_dir, a->quiet);
@@ -1109,12 +1155,17 @@ int cp_run_start(const cp_run_args *a)
         summary_write(x, rc, msg);
         cm_error_set_at(__FILE__, __LINE__, rc, "%s", msg);
     }
+    int back = rc && x->rollback;
+    carry cr;
+    cp_protocol_carry_get(x->pr, &cr.calls, &cr.starts);
     ctx_free(x);
     free(x);
-    return rc;
+    return back ? go_back(a->run_dir, a->quiet, 1, &cr, rc) : rc;
 }
 
-int cp_run_resume(const char *run_dir, int quiet)
+int cp_run_resume(const char *run_dir, int quiet) { return run_resume(run_dir, quiet, 0, NULL); }
+
+static int run_resume(const char *run_dir, int quiet, int rollbacks, const carry *cr)
 {
     cp_ctx *x = ctx_new(run_dir, quiet);
     if (!x) CM_FAIL(CM_ERR_NOMEM, "out of memory");
@@ -1136,7 +1187,9 @@ int cp_run_resume(const char *run_dir, int quiet)
         if (!rc) cp_sfmt(x->pg.workers, sizeof x->pg.workers, "%s", cp_workers_name(x->cfg.workers));
     }
     if (!rc) rc = cp_protocol_create(&x->cfg, x->run, x->scene, &x->pr);
+    if (!rc && cr) cp_protocol_carry_set(x->pr, cr->calls, cr->starts);
     x->n = x->cfg.n_cells;
+    x->disk_step = x->pg.step; /* progress.json names files on disk (resume_validate) */
     if (!rc) rc = alloc_arrays(x);
     if (!rc) rc = resume_validate(x);
     if (!rc && strcmp(x->pg.status, "ok")) rc = predict_resume(x);
@@ -1162,7 +1215,10 @@ int cp_run_resume(const char *run_dir, int quiet)
         rc = loop(x);
         rc = finish(x, rc);
     }
+    int back = rc && x->rollback;
+    carry next;
+    cp_protocol_carry_get(x->pr, &next.calls, &next.starts);
     ctx_free(x);
     free(x);
-    return rc;
+    return back ? go_back(run_dir, quiet, rollbacks + 1, &next, rc) : rc;
 }

@@ -832,24 +832,30 @@ int cp_rundir_checkpoint_due(const cp_rundir *d, const cp_config *c, long step, 
     return cm_wall_s() - d->ckpt_wall >= c->ckpt_wall_s;
 }
 
-int cp_rundir_promote_files(const cp_rundir *d, long n, int k, long session, cp_step_files *f)
+int cp_rundir_step_names(const cp_rundir *d, long n, int k, cp_step_files *f)
 {
-    char fst[CP_PATHN], msav[CP_PATHN], dflow[CP_PATHN], dsav[CP_PATHN];
     memset(f->h_flow, 0, sizeof f->h_flow);
     memset(f->h_sav, 0, sizeof f->h_sav);
     memset(f->h_m2f, 0, sizeof f->h_m2f);
     memset(f->h_f2m, 0, sizeof f->h_f2m);
-    cp_sfmt(fst, sizeof fst, "%s/work/flow_%06ld_%02d_s%ld.h5", d->run, n, k, session);
-    cp_sfmt(msav, sizeof msav, "%s/work/mech_%06ld_%02d_s%ld.sav", d->run, n, k, session);
     cp_sfmt(f->r_flow, sizeof f->r_flow, "state/flow_%06ld.h5", n);
     cp_sfmt(f->r_sav, sizeof f->r_sav, "mech/mech_%06ld.sav", n);
+    return ex_run_exchange_path(".", n, k, "mech_to_flow", f->r_m2f, sizeof f->r_m2f);
+}
+
+int cp_rundir_promote_files(const cp_rundir *d, long n, int k, long session, cp_step_files *f)
+{
+    char fst[CP_PATHN], msav[CP_PATHN], dflow[CP_PATHN], dsav[CP_PATHN];
+    CM_TRY(cp_rundir_step_names(d, n, k, f));
+    cp_sfmt(fst, sizeof fst, "%s/work/flow_%06ld_%02d_s%ld.h5", d->run, n, k, session);
+    cp_sfmt(msav, sizeof msav, "%s/work/mech_%06ld_%02d_s%ld.sav", d->run, n, k, session);
     cp_rundir_rel(d, f->r_flow, dflow, sizeof dflow);
     /* made durable by the commit when it is a checkpoint (cp_rundir_commit); until then
      * published by rename only: atomic for every reader and a killed process */
     CM_TRY(rename_checked(fst, dflow));
     cp_rundir_rel(d, f->r_sav, dsav, sizeof dsav);
     CM_TRY(rename_checked(msav, dsav));
-    return ex_run_exchange_path(".", n, k, "mech_to_flow", f->r_m2f, sizeof f->r_m2f);
+    return CM_OK;
 }
 
 int cp_rundir_hash_files(const cp_rundir *d, long n, int k, cp_step_files *f)
@@ -903,11 +909,15 @@ void cp_rundir_after_commit(const cp_rundir *d, const cp_progress *old, const cp
     const char *keep[4] = {p->flow_state, p->mech_sav, d->ckpt_flow, d->ckpt_sav};
     unlink_unless(d, old->flow_state, keep, 4);
     if (old->step > 0) unlink_unless(d, old->mech_sav, keep, 4);
-    if (keep_last) {
-        for (int q = 0; q < max_iter + 1; q++) {
-            if (q == k) continue;
-            if (ex_run_iter_dir(d->run, p->step, q, dd, sizeof dd) == CM_OK) cp_rm_tree(dd);
-        }
+    if (keep_last) cp_rundir_keep_last(d, p->step, k, max_iter);
+}
+
+void cp_rundir_keep_last(const cp_rundir *d, long step, int k, int max_iter)
+{
+    char dd[CP_PATHN];
+    for (int q = 0; q < max_iter + 1; q++) {
+        if (q == k) continue;
+        if (ex_run_iter_dir(d->run, step, q, dd, sizeof dd) == CM_OK) cp_rm_tree(dd);
     }
 }
 

@@ -179,6 +179,9 @@ typedef struct {
  * checkpoint: cp_rundir_commit): f's names, its hashes empty; then, once step n iteration
  * k's exchange files are written, the hashes of the state, the SAV and those files. */
 int cp_rundir_promote_files(const cp_rundir *d, long n, int k, long session, cp_step_files *f);
+/* f's names for step n iteration k (state/flow_N.h5, mech/mech_N.sav, its mech_to_flow),
+ * hashes empty, nothing moved: a step whose state stays in the workers' memory. */
+int cp_rundir_step_names(const cp_rundir *d, long n, int k, cp_step_files *f);
 int cp_rundir_hash_files(const cp_rundir *d, long n, int k, cp_step_files *f);
 /* f's hashes into the record (cp_rundir_record_step does it too). */
 void cp_rundir_record_hashes(cp_progress *p, const cp_step_files *f);
@@ -190,6 +193,8 @@ void cp_rundir_record_step(const cp_rundir *d, cp_progress *p, const cp_step_fil
  * n's iterations other than k removed. */
 void cp_rundir_after_commit(const cp_rundir *d, const cp_progress *old, const cp_progress *p, int k, int keep_last,
                             int max_iter);
+/* keep_exchange = last: step's iterations other than k removed. */
+void cp_rundir_keep_last(const cp_rundir *d, long step, int k, int max_iter);
 /* work/ emptied (the folder kept): once the accepted iteration's candidates are promoted,
  * what is left there are the other iterations', which nothing reads. */
 void cp_rundir_empty_work(const cp_rundir *d);

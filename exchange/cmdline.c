@@ -14,7 +14,8 @@ static const ex_opt FLOW_OPTS[] = {
     {"--to", EX_ARG_TIME, "T_S", F(to_s), "advance to this time, s (required)"},
     {"--save", EX_ARG_PATH, "STATE", F(save), "write the end state here (required; with --newton the "
                                               "accepted state or the new iterate)"},
-    {"--state", EX_ARG_PATH, "STATE0", F(state), "start from this state (default: the scene's initial state)"},
+    {"--state", EX_ARG_PATH, "STATE0", F(state), "start from this state (default: the scene's initial state; serve: `-`, "
+                                                 "the worker's accepted state in memory)"},
     {"--mech", EX_ARG_PATH, "M2F.h5", F(mech), "apply this mech_to_flow file's update at the start (serve: `-`, the frame sent with the line)"},
     {"--export", EX_ARG_PATH, "F2M.h5", F(export_path), "write the flow_to_mech file here (serve: `-`, a frame before the reply)"},
     {"--scheme", EX_ARG_SCHEME, "S", F(scheme), "coupling scheme: time-step, iterative, jacobian or none"},
@@ -30,6 +31,8 @@ static const ex_opt FLOW_OPTS[] = {
                                                    "--newton)"},
     {"--defer-save", EX_ARG_FLAG, NULL, F(defer_save), "serve: keep the end state for a later `save STATE` "
                                                        "line (step: ignored)"},
+    {"--accept", EX_ARG_FLAG, NULL, F(accept), "serve: before this call, the end state the last call kept "
+                                               "(--defer-save) becomes the worker's accepted state (`--state -`)"},
 };
 #undef F
 
@@ -131,6 +134,7 @@ int ex_flow_save_argv(const ex_flow_save *a, ex_argv *out)
     CM_TRY(v_add(out, "save"));
     CM_TRY(v_add(out, a->state));
     if (a->no_sync) CM_TRY(v_add(out, "--no-sync"));
+    if (a->accepted) CM_TRY(v_add(out, "--accepted"));
     return CM_OK;
 }
 
@@ -246,13 +250,16 @@ int ex_flow_save_parse(int argc, char *const argv[], ex_flow_save *out)
 {
     out->state = NULL;
     out->no_sync = 0;
-    if (argc < 1 || strcmp(argv[0], "save")) CM_FAIL(CM_ERR_INPUT, "expected `save STATE [--no-sync]`");
+    out->accepted = 0;
+    if (argc < 1 || strcmp(argv[0], "save")) CM_FAIL(CM_ERR_INPUT, "expected `save STATE [--no-sync] [--accepted]`");
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--no-sync")) out->no_sync = 1;
-        else if (argv[i][0] == '-' || out->state) CM_FAIL(CM_ERR_INPUT, "save: unexpected %s (expected `save STATE [--no-sync]`)", argv[i]);
+        else if (!strcmp(argv[i], "--accepted")) out->accepted = 1;
+        else if (argv[i][0] == '-' || out->state)
+            CM_FAIL(CM_ERR_INPUT, "save: unexpected %s (expected `save STATE [--no-sync] [--accepted]`)", argv[i]);
         else out->state = argv[i];
     }
-    if (!out->state) CM_FAIL(CM_ERR_INPUT, "expected `save STATE [--no-sync]`");
+    if (!out->state) CM_FAIL(CM_ERR_INPUT, "expected `save STATE [--no-sync] [--accepted]`");
     return CM_OK;
 }
 

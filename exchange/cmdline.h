@@ -8,7 +8,7 @@
  *   flowsim step SCENE OPTIONS           (argv)        ex_flow_step
  *   OPTIONS                              (a line to `flowsim serve SCENE`: step's options
  *                                         after SCENE)
- *   save STATE [--no-sync]               (a line to `flowsim serve`)  ex_flow_save
+ *   save STATE [--no-sync] [--accepted]  (a line to `flowsim serve`)  ex_flow_save
  *   mechsim batch FILE [--summary PATH] [--no-sync]   (argv, and the same words as a line
  *                                         to `mechsim serve`)          ex_mech_batch
  *   quit                                 (a line to either worker: ends it, exit 0)
@@ -58,16 +58,21 @@ typedef struct {
     long newton;             /* --newton K: at most K Newton iterations of one step; 0: whole steps */
     const char *iterate;     /* --iterate X.h5: the Newton iterate to go on from (needs --newton) */
     int defer_save;          /* --defer-save: serve keeps the end state for a `save` line */
+    int accept;              /* --accept: serve makes the state the last call kept its accepted state first */
 } ex_flow_step;
 
 /* Defaults: every path NULL, numbers 0, flags off. */
 void ex_flow_step_init(ex_flow_step *a);
 const ex_opt *ex_flow_step_options(size_t *n);
 
-/* ---- save STATE [--no-sync] (flowsim serve) ---- */
+/* ---- save STATE [--no-sync] [--accepted] (flowsim serve) ----
+ * Writes the state the last call kept (--defer-save), which becomes the worker's accepted
+ * state; with --accepted, the accepted state itself (a step's --accept or an earlier save
+ * made it; the kept one, if any, is left as it is). */
 typedef struct {
     const char *state;
     int no_sync;
+    int accepted;            /* --accepted: write the accepted state, not the kept one */
 } ex_flow_save;
 
 /* ---- mechsim batch FILE [--summary PATH] [--no-sync] [--brief] (argv and mechsim serve) ---- */
@@ -94,7 +99,7 @@ typedef struct {
 /* Builders. program (the executable) NULL: the words without program and command (and,
  * for step, without SCENE). CM_ERR_INPUT when a required value is missing. */
 int ex_flow_step_argv(const ex_flow_step *a, const char *program, ex_argv *out);
-int ex_flow_save_argv(const ex_flow_save *a, ex_argv *out);            /* save STATE [--no-sync] */
+int ex_flow_save_argv(const ex_flow_save *a, ex_argv *out);            /* save STATE [--no-sync] [--accepted] */
 int ex_mech_batch_argv(const ex_mech_batch *a, const char *program, ex_argv *out); /* [P] batch FILE ... */
 /* The serve line of words argv[from..argc) (no newline). CM_ERR_INPUT for an empty word or
  * one with white space, CM_ERR_INPUT when it does not fit in n. */

@@ -251,6 +251,11 @@ typedef struct {
 #define N_SPARE 4
     fs_sim *spare[N_SPARE]; /* simulations of earlier calls, for reuse (or NULL) */
     fs_sim *kept;       /* the end state of the last call, when it deferred its save */
+    /* the accepted state (the coupler's last accepted step), in memory: set by a call's
+     * --state FILE (the state it read), by --accept or a `save` (the kept end state), taken
+     * by --state - and written by `save STATE --accepted`; its bytes are unused */
+    serve_entry acc;
+    int acc_on;
     const ex_xblock *pipe_in;   /* `--mech -`: the mech_to_flow block received with the line (not owned) */
     ex_xblock *pipe_out;        /* `--export -`: the flow_to_mech block to send before the reply */
     char *sum_text;             /* `--summary -`: the summary's text, sent first (exchange/cmdline.h) */
@@ -373,6 +378,28 @@ static int fresh_sim(serve_cache *sc, const fs_model *m, const fs_snap *sn, fs_s
     return rc;
 }
 
+/* s's state (what a restart file of it holds) becomes the accepted state. */
+static int acc_set(serve_cache *sc, fs_sim *s)
+{
+    entry_free(sc, &sc->acc);
+    sc->acc_on = 0;
+    CM_TRY(snap_take(s, &sc->acc.snap));
+    sc->acc_on = 1;
+    return CM_OK;
+}
+
+/* A simulation holding the accepted state (`--state -`), made as a cache hit's is: a copy
+ * of one made from its values (what fs_restart_read() of its file gives: snap_take). */
+static int acc_start(serve_cache *sc, const fs_model *m, fs_sim **out)
+{
+    *out = NULL;
+    if (!sc->acc_on)
+        CM_FAIL(CM_ERR_INPUT, "--state -: no accepted state in memory (a call's --state FILE, --accept or a `save` "
+                "keeps one)");
+    if (!sc->acc.sim) CM_TRY(fresh_sim(sc, m, &sc->acc.snap, &sc->acc.sim));
+    return sim_copy(sc, m, sc->acc.sim, out);
+}
+
 /* The simulation a call starts on: from the cache when the state file's bytes are known
  * (*used = the entry), else as `flowsim step` makes it (*fresh_entry: the file's bytes and
  * state, for the cache, when the file did not change while it was read). *t_io: plus the
@@ -445,9 +472,19 @@ static int cmd_step(fs_model *m, const step_args *a, serve_cache *sc, cm_fault *
     memset(&start, 0, sizeof start);
     memset(&wrote, 0, sizeof wrote);
     int keep = 0;
+    rc = CM_OK;
+    if (sc && a->accept) { /* the coupler accepted the step the last call ended */
+        if (!sc->kept) rc = cm_error_set_at(__FILE__, __LINE__, CM_ERR_INPUT, "--accept: no state kept (the last call "
+                                            "did not pass --defer-save, failed, or a `save` took it)");
+        else rc = acc_set(sc, sc->kept);
+    }
     if (sc) { sim_recycle(sc, sc->kept); sc->kept = NULL; } /* a `save` writes this call's state or none */
-    if (sc && a->state) rc = serve_start(sc, m, a->state, &s, &used, &start, &t_io);
-    else if (sc) rc = fresh_sim(sc, m, NULL, &s);
+    if (rc) { /* nothing to start on */
+    } else if (sc && a->state && !strcmp(a->state, "-")) rc = acc_start(sc, m, &s);
+    else if (sc && a->state) {
+        rc = serve_start(sc, m, a->state, &s, &used, &start, &t_io);
+        if (!rc) rc = acc_set(sc, s); /* the state the coupler names is the accepted one from now on */
+    } else if (sc) rc = fresh_sim(sc, m, NULL, &s);
     else {
         rc = fs_sim_create(m, &s);
         if (!rc) rc = fs_sim_init(s);
@@ -658,13 +695,24 @@ static int parse_run_args(int argc, char **argv, int i0, const char **scene, con
 
 /* `save STATE [--no-sync]`: write the state the last call kept (--defer-save), as that call
  * would have written it; it becomes the kept "written" start state. */
-static void serve_save(serve_cache *sc, int argc, char **argv, FILE *out, cm_fault *fault)
+static void serve_save(const fs_model *m, serve_cache *sc, int argc, char **argv, FILE *out, cm_fault *fault)
 {
     ex_flow_save sv;
     if (ex_flow_save_parse(argc, argv, &sv) != CM_OK) { ex_serve_reply(out, 2, cm_error_msg()); return; }
-    if (!sc->kept) { ex_serve_reply(out, 2, "no state kept (the last call did not pass --defer-save, or failed)"); return; }
     const cm_io io = {!sv.no_sync, fault};
+    if (sv.accepted) { /* the accepted state, as a restart of it would hold it */
+        int rc = sc->acc_on ? CM_OK : cm_error_set_at(__FILE__, __LINE__, CM_ERR_INPUT, "save --accepted: no accepted "
+                                                      "state in memory");
+        if (!rc && !sc->acc.sim) rc = fresh_sim(sc, m, &sc->acc.snap, &sc->acc.sim);
+        if (!rc) rc = fs_restart_write(sv.state, sc->acc.sim, &io);
+        if (rc) { int ec = fail(rc, "save"); ex_serve_reply(out, ec, cm_error_msg()); return; }
+        sc->saves++;
+        ex_serve_reply(out, 0, NULL);
+        return;
+    }
+    if (!sc->kept) { ex_serve_reply(out, 2, "no state kept (the last call did not pass --defer-save, or failed)"); return; }
     int rc = fs_restart_write(sv.state, sc->kept, &io);
+    if (!rc) rc = acc_set(sc, sc->kept); /* the state saved is the accepted one */
     if (rc) {
         int ec = fail(rc, "save");
         ex_serve_reply(out, ec, cm_error_msg());
@@ -691,7 +739,7 @@ static void serve_line(fs_model *m, serve_cache *sc, char *line, FILE *out, cm_f
     char *argv[64];
     int argc = 0;
     if (ex_serve_split(line, argv, 64, &argc) != CM_OK) { ex_serve_reply(out, 2, "too many arguments"); return; }
-    if (argc > 0 && !strcmp(argv[0], "save")) { serve_save(sc, argc, argv, out, fault); return; }
+    if (argc > 0 && !strcmp(argv[0], "save")) { serve_save(m, sc, argc, argv, out, fault); return; }
     step_args sa;
     if (ex_flow_step_parse(argc, argv, 0, &sa) != CM_OK) {
         fprintf(stderr, "flowsim: %s\n", cm_error_msg());
@@ -779,6 +827,7 @@ static int cmd_serve(fs_model *m, cm_fault *fault)
             sc.warm_calls, sc.warm_fallbacks);
     warm_free(&sc.plan);
     for (int i = 0; i < 2; i++) entry_free(&sc, &sc.e[i]);
+    entry_free(&sc, &sc.acc);
     fs_sim_free(sc.init);
     for (int i = 0; i < N_SPARE; i++) fs_sim_free(sc.spare[i]);
     fs_sim_free(sc.kept);

@@ -14,7 +14,7 @@
 
 /* ---- the command file ----------------------------------------------------------- */
 
-enum { C_RESTORE, C_IMPORT, C_SOLVE, C_EXPORT, C_SAVE, C_RESULTS, C_HISTORY, C_PRINT };
+enum { C_RESTORE, C_IMPORT, C_SOLVE, C_EXPORT, C_SAVE, C_RESULTS, C_HISTORY, C_PRINT, C_ACCEPT };
 typedef struct {
     int cmd, line;
     char arg[1024];        /* file, history name, or print topic */
@@ -202,6 +202,11 @@ static int parse_line(const char *file, int line, char *text, command *c, int *e
         }
         return CM_OK;
     }
+    if (strcmp(w, "accept") == 0) { /* the session's accepted model (batch.h) */
+        if (nt != 1) CM_FAIL(CM_ERR_INPUT, "%s:%d: accept: takes no argument", file, line);
+        c->cmd = C_ACCEPT;
+        return CM_OK;
+    }
     if (strcmp(w, "print") == 0) {
         c->cmd = C_PRINT;
         if (nt < 2) CM_FAIL(CM_ERR_INPUT, "%s:%d: print: expected ratio|summary|history|zone N|node N", file, line);
@@ -218,7 +223,7 @@ static int parse_line(const char *file, int line, char *text, command *c, int *e
         return CM_OK;
     }
     CM_FAIL(CM_ERR_INPUT, "%s:%d: unknown command '%s' (restore, import, solve, export, save, results, "
-            "history, print; or FLAC3D's model restore|save|solve|history, zone history)", file, line, w);
+            "history, print, accept; or FLAC3D's model restore|save|solve|history, zone history)", file, line, w);
 }
 
 static void print_zone(const ms_model *m, int z)
@@ -249,6 +254,7 @@ struct ms_session {
     char *bytes;
     size_t len;
     ms_model *m;
+    ms_model *acc;          /* the accepted model (`accept`, `restore -`); NULL: none */
     ms_solver *solver;      /* kept between solves (solve.h) */
     ms_session_hooks hooks; /* the MPI flavour's (batch.h); zero: serial */
     const ex_xblock *pipe_in;   /* `import -`: the flow_to_mech block mechsim serve received (not owned) */
@@ -283,6 +289,7 @@ void ms_session_free(ms_session *s)
 {
     if (!s) return;
     cache_drop(s);
+    ms_model_free(s->acc);
     ms_solver_free(s->solver);
     ex_xblock_free(s->pipe_out);
     free(s);
@@ -347,7 +354,13 @@ static int exec(ms_session *ss, const char *file, const command *c, ms_model **m
     switch (c->cmd) {
     case C_RESTORE: {
         ms_model *n = NULL;
-        rc = restore(ss, c->arg, &n);
+        /* `restore -`: a copy of the accepted model, as a restore of its SAV would give
+         * (ms_sav_clone's contract: what ms_sav_read() of ms_sav_write() builds) */
+        if (!strcmp(c->arg, "-"))
+            rc = ss->acc ? ms_sav_clone(ss->acc, &n)
+                         : cm_error_set_at(__FILE__, __LINE__, CM_ERR_INPUT, "%s:%d: `restore -`: no accepted model in "
+                                           "this session (a batch's `accept` keeps one)", file, c->line);
+        else rc = restore(ss, c->arg, &n);
         if (rc == CM_OK) { ms_model_free(*mp); *mp = n; }
         st->io_s += cm_wall_s() - t0;
         break;
@@ -401,6 +414,12 @@ static int exec(ms_session *ss, const char *file, const command *c, ms_model **m
         break;
     }
     case C_HISTORY: rc = ms_history_add(m, c->arg, c->arg2, c->index); break;
+    case C_ACCEPT: { /* a copy, so that the batches after it cannot change it */
+        ms_model *a = NULL;
+        rc = ms_sav_clone(m, &a);
+        if (rc == CM_OK) { ms_model_free(ss->acc); ss->acc = a; }
+        break;
+    }
     case C_PRINT:
         if (!ss->hooks.writer) break;
         if (!strcmp(c->arg, "ratio")) printf("ratio %.6g\n", ms_model_last_ratio(m));
@@ -433,7 +452,8 @@ static int exec(ms_session *ss, const char *file, const command *c, ms_model **m
         break;
     }
     if (rc != CM_OK) {
-        static const char *const names[] = {"restore", "import", "solve", "export", "save", "results", "history", "print"};
+        static const char *const names[] = {"restore", "import", "solve", "export", "save", "results", "history", "print",
+                                            "accept"};
         int of_model = c->cmd == C_SOLVE || c->cmd == C_EXPORT || c->cmd == C_SAVE || c->cmd == C_RESULTS;
         if (src && of_model) cm_error_prefix("%s:%d: %s: %s", file, c->line, names[c->cmd], src);
         else cm_error_prefix("%s:%d: %s", file, c->line, names[c->cmd]);

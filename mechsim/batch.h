@@ -3,7 +3,12 @@
  *
  * One command a line; ';' or '#' starts a comment (to the end of the line); blank lines
  * are ignored. Paths are taken as written (relative ones from the working directory).
- *   restore FILE                 load a SAV (replaces the model)
+ *   restore FILE                 load a SAV (replaces the model); `restore -`: a copy of the
+ *                                session's accepted model (`accept`), what a restore of its
+ *                                SAV would give (ms_sav_clone); none: CM_ERR_INPUT
+ *   accept                       a copy of the current model becomes the session's accepted
+ *                                model (mechsim serve keeps it between batches: the coupler's
+ *                                accepted step, whose SAV is written only at checkpoints)
  *   import FILE                  flow->mech exchange file: pore pressure and temperature
  *                                targets, hydrate/ice saturations (moduli at once)
  *   solve [ratio=R] [steps=N]    equilibrium; R the ratio target (default the SAV's),

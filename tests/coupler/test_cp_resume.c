@@ -249,14 +249,20 @@ TEST(cp_full_disk_stops_keeps_state_resumes)
     long base_k = atol(out);
     CHECK(base_k > 0 && base_k < used_k);
     CHECK_MSG(rc == 0 && t_run(out, sizeof out, "cp -r %s %s", r, clean) == 0, "%s", out);
-    umount(mnt);
     /* each stopped run is held to the uninterrupted run with its own workers: persistent
      * flowsim warm-starts a step's later iterations (flowsim/main.c), spawn does not, so
-     * the two agree within the coupling tolerance, not bit for bit */
+     * the two agree within the coupling tolerance, not bit for bit; and persistent workers
+     * write less (the state and SAV at checkpoints only): what it adds is its own */
     char cleanp[8192];
     snprintf(cleanp, sizeof cleanp, "%s/clean_persistent", d);
-    CHECK_MSG(t_run(out, sizeof out, "%s/coupler run %s --out %s --workers persistent --quiet", t_bin(), sc, cleanp) == 0,
-              "%s", out);
+    snprintf(r, sizeof r, "%s/clean_persistent", mnt);
+    CHECK_MSG(t_run(out, sizeof out, "rm -rf %s/clean && %s/coupler run %s --out %s --workers persistent --quiet", mnt,
+                    t_bin(), sc, r) == 0, "%s", out);
+    CHECK_MSG(t_run(out, sizeof out, "df -k --output=used %s | tail -1", mnt) == 0, "%s", out);
+    long used_kw[2] = {used_k, atol(out)};
+    CHECK(used_kw[1] > base_k);
+    CHECK_MSG(t_run(out, sizeof out, "cp -r %s %s", r, cleanp) == 0, "%s", out);
+    umount(mnt);
     const char *ref[2] = {clean, cleanp};
     /* then with room for 40 % and 75 % of what the steps add: the run must stop at some
      * write after its first commit */
@@ -265,11 +271,11 @@ TEST(cp_full_disk_stops_keeps_state_resumes)
     int stopped = 0;
     for (int i = 0; i < 2; i++) {
         char opt[64];
-        snprintf(opt, sizeof opt, "size=%ldk", base_k + (long)(frac[i] * (double)(used_k - base_k)));
+        snprintf(opt, sizeof opt, "size=%ldk", base_k + (long)(frac[i] * (double)(used_kw[i] - base_k)));
         CHECK(mount("tmpfs", mnt, "tmpfs", 0, opt) == 0);
         snprintf(r, sizeof r, "%s/r", mnt);
         rc = t_run(out, sizeof out, "%s/coupler run %s --out %s --workers %s --quiet", t_bin(), sc, r, wk[i]);
-        t_info("%s of %ld kB (%ld kB at the first commit), %s workers: exit %d: %.240s", opt, used_k, base_k, wk[i],
+        t_info("%s of %ld kB (%ld kB at the first commit), %s workers: exit %d: %.240s", opt, used_kw[i], base_k, wk[i],
                rc, out);
         CHECK_MSG(rc == 1, "%s: exit %d: %s", opt, rc, out);
         CHECK(strstr(out, "cannot") || strstr(out, "disk full") || strstr(out, "No space") || strstr(out, "I/O"));
@@ -315,7 +321,10 @@ TEST(cp_resume_refuses_damaged_run_or_recovers_exactly)
     /* 14 more monitors (16 in all): history.csv longer than 8 KB by step 2, so that its
      * committed bytes are read back whole (a row buffer once cut them at 8 KB) */
     char mons[4096];
-    size_t lm = 0;
+    /* ([coupling] first:) every step a checkpoint: with persistent workers a commit
+     * (progress.json naming a step's state and SAV) is a checkpoint's (state_files =
+     * checkpoints, coupler/cp_protocol.h) */
+    size_t lm = (size_t)snprintf(mons, sizeof mons, "checkpoint_interval_s = 0\n");
     for (int i = 0; i < 14; i++)
         lm += (size_t)snprintf(mons + lm, sizeof mons - lm, "[monitor MONITOR_WITH_A_LONG_LABEL_%02d]\ncell = %d\n", i, i % 4);
     const char *sc = tiny_scene(d, "tiny", mons);
@@ -374,7 +383,9 @@ TEST(cp_power_loss_resumes_from_the_last_durable_checkpoint)
 {
     const char *d = t_tmpdir();
     char out[8192], clean[4096], k[4096], r[8192], sj[8192], ck[8192];
-    const char *sc = tiny_scene(d, "ckpt", "checkpoint_steps = 2\ncheckpoint_interval_s = 1e9\n");
+    /* state_files = every_step: persistent workers that write every step's state and SAV
+     * (as spawn and MPI workers always do), so that a step between checkpoints commits */
+    const char *sc = tiny_scene(d, "ckpt", "checkpoint_steps = 2\ncheckpoint_interval_s = 1e9\nstate_files = every_step\n");
     CHECK_INT(t_run(out, sizeof out, "sed -i 's/^t_end_s = 400$/t_end_s = 1000/' %s", sc), 0);
     snprintf(clean, sizeof clean, "%s/clean", d);
     CHECK_MSG(t_run(out, sizeof out, "%s/coupler run %s --out %s --workers persistent --quiet", t_bin(), sc, clean) == 0,
@@ -402,6 +413,82 @@ TEST(cp_power_loss_resumes_from_the_last_durable_checkpoint)
     /* and the killed run itself resumes from its last commit, to the same history */
     CHECK_MSG(t_run(out, sizeof out, "%s/coupler resume %s --quiet", t_bin(), k) == 0, "%s", out);
     same_history(clean, k, "resumed from the last commit");
+}
+
+/* state_files = checkpoints (the default; coupler/cp_protocol.h): the persistent workers
+ * keep each accepted step's state in memory, and only the checkpoints (steps 0, 2 and 4 of
+ * the 4-step column, as above) write it. Killed in step 4, the run's progress.json is the
+ * checkpoint of step 2 (checkpoint.json, the same file), no state or SAV of step 3 was
+ * ever written, while step 3's exchange files and its history row are on disk; the resume
+ * cuts that row and computes step 3 again, to the uninterrupted run's history. */
+TEST(cp_kill_between_checkpoints_resumes_from_the_last_one)
+{
+    const char *d = t_tmpdir();
+    char out[8192], clean[4096], k[4096], sj[8192], ck[8192];
+    const char *sc = tiny_scene(d, "mem", "checkpoint_steps = 2\ncheckpoint_interval_s = 1e9\n");
+    CHECK_INT(t_run(out, sizeof out, "sed -i 's/^t_end_s = 400$/t_end_s = 1000/' %s", sc), 0);
+    snprintf(clean, sizeof clean, "%s/clean", d);
+    CHECK_MSG(t_run(out, sizeof out, "%s/coupler run %s --out %s --workers persistent --quiet", t_bin(), sc, clean) == 0,
+              "%s", out);
+    snprintf(sj, sizeof sj, "%s/summary.json", clean);
+    CHECK(t_json_num(sj, "counts.steps") == 4);
+    /* two checkpoints wrote a state and a SAV (steps 2 and 4), not four steps */
+    CHECK_INT((int)t_json_num(sj, "worker_state_saves"), 2);
+    CHECK_INT((int)t_json_num(sj, "worker_sav_saves"), 2);
+    snprintf(k, sizeof k, "%s/killed", d);
+    killed_in_the_last_step(sc, clean, k);
+    snprintf(sj, sizeof sj, "%s/progress.json", k);
+    snprintf(ck, sizeof ck, "%s/checkpoint.json", k);
+    CHECK(t_json_num(sj, "step") == 2);
+    CHECK(t_json_num(ck, "step") == 2);
+    CHECK_INT(t_run(out, sizeof out, "cd %s && test -f state/flow_000002.h5 && test -f mech/mech_000002.sav && "
+                    "test ! -e state/flow_000003.h5 && test ! -e mech/mech_000003.sav && "
+                    "ls exchange/step_000003/iter_*/flow_to_mech.h5 exchange/step_000003/iter_*/mech_to_flow.h5 && "
+                    "test $(wc -l < history.csv) = 4", k), 0);
+    CHECK_MSG(t_run(out, sizeof out, "%s/exchange check -q %s", t_bin(), k) == 0, "%s", out);
+    CHECK_MSG(t_run(out, sizeof out, "%s/coupler resume %s --quiet", t_bin(), k) == 0, "%s", out);
+    same_history(clean, k, "resumed from the checkpoint of step 2");
+}
+
+/* A worker killed (HBSIM_CP_KILL: SIGKILL right after a call was sent) takes the accepted
+ * state it held in memory with it: the coupler goes back to the last checkpoint, as
+ * `coupler resume` does from the folder, with new workers, saying so, and the run ends as
+ * the uninterrupted one (history.csv byte-identical); a kill in a step that starts from a
+ * checkpoint (its files on disk) is retried in place. Kill points over the whole run, the
+ * 4-step column with checkpoints at steps 0, 2 and 4. */
+TEST(cp_killed_worker_goes_back_to_the_last_checkpoint)
+{
+    const char *d = t_tmpdir();
+    char out[16384], clean[4096], r[4096], sj[8192];
+    const char *sc = tiny_scene(d, "wk", "checkpoint_steps = 2\ncheckpoint_interval_s = 1e9\n");
+    CHECK_INT(t_run(out, sizeof out, "sed -i 's/^t_end_s = 400$/t_end_s = 1000/' %s", sc), 0);
+    snprintf(clean, sizeof clean, "%s/clean", d);
+    CHECK_MSG(t_run(out, sizeof out, "%s/coupler run %s --out %s --workers persistent --quiet", t_bin(), sc, clean) == 0,
+              "%s", out);
+    snprintf(sj, sizeof sj, "%s/summary.json", clean);
+    int calls = (int)(t_json_num(sj, "counts.flow_calls") + t_json_num(sj, "counts.mech_calls") +
+                      t_json_num(sj, "worker_sav_saves") + t_json_num(sj, "worker_state_saves"));
+    int back = 0, in_place = 0;
+    for (int call = 3; call <= calls; call += 2) {
+        snprintf(r, sizeof r, "%s/k%02d", d, call);
+        int rc = t_run(out, sizeof out, "HBSIM_CP_KILL=%d %s/coupler run %s --out %s --workers persistent 2>&1", call,
+                       t_bin(), sc, r);
+        CHECK_MSG(rc == 0, "kill at call %d of %d: exit %d: %.2000s", call, calls, rc, out);
+        same_history(clean, r, "a worker killed");
+        snprintf(sj, sizeof sj, "%s/summary.json", r);
+        long sessions = (long)t_json_num(sj, "counts.sessions");
+        CHECK(sessions == 1 || sessions == 2);
+        if (sessions == 2) {
+            back++;
+            CHECK_HAS(out, "back to the last checkpoint");
+            CHECK_HAS(out, "which was in its memory only");
+            CHECK(strstr(out, "flow worker") || strstr(out, "mechanics worker"));
+        } else in_place++;
+    }
+    t_info("%d kill points of %d calls: %d went back to the last checkpoint, %d retried in place", back + in_place, calls,
+           back, in_place);
+    CHECK(back >= 2);
+    CHECK(in_place >= 1);
 }
 
 /* bin_dir with a flowsim that passes `check` and fails every `step`/`serve` with exit 2 */

@@ -143,9 +143,16 @@ TEST(cp_workers_killed_worker_is_restarted)
                         kill_at[i], t_bin(), sc, kp) == 0, "%s", out);
         snprintf(js, sizeof js, "%s/summary.json", kp);
         CHECK(t_json_num(js, "counts.retries") >= 1);
-        /* the killed worker was started again: at least one restart, at most one per failed call */
+        /* the killed worker was started again: at least one restart, at most one per failed
+         * call; a kill between checkpoints took the accepted state the worker held in memory
+         * (state_files = checkpoints): the run went back to its last checkpoint as a resume
+         * does, with two new workers (one more session) */
+        long back = (long)t_json_num(js, "counts.sessions") - 1;
+        CHECK(back >= 0 && back <= 1);
         CHECK(t_json_num(js, "worker_starts") >= 3);
-        CHECK(t_json_num(js, "worker_starts") <= 2 + t_json_num(js, "counts.retries"));
+        CHECK(t_json_num(js, "worker_starts") <= 2 + t_json_num(js, "counts.retries") + 2 * back);
+        t_info("kill at call %d: %ld return(s) to the last checkpoint, %.0f worker starts", kill_at[i], back,
+               t_json_num(js, "worker_starts"));
         snprintf(js, sizeof js, "%s/logs/%s_worker.log", kp, i == 0 ? "flow" : "mech");
         CHECK_MSG(t_run(out, sizeof out, "grep -c 'worker start' %s", js) == 0, "%s", out);
         CHECK_MSG(atoi(out) >= 2, "%s: %s", js, out);

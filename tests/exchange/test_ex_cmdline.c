@@ -138,7 +138,7 @@ TEST(ex_cmdline_mech_batch_save_reply)
     CHECK_INT(ex_serve_split(bad3, w, 16, &n), CM_OK);
     CHECK_INT(ex_mech_batch_parse(n, w, &b), CM_ERR_INPUT);
     /* flowsim serve's save line */
-    ex_flow_save s = {"run/state/flow_000004.h5", 1}, t;
+    ex_flow_save s = {"run/state/flow_000004.h5", 1, 0}, t;
     CHECK_INT(ex_flow_save_argv(&s, &v), CM_OK);
     CHECK_INT(ex_argv_line(&v, 0, line, sizeof line), CM_OK);
     CHECK(!strcmp(line, "save run/state/flow_000004.h5 --no-sync"));
