@@ -11,7 +11,9 @@
  * Test hooks (environment of the coupler, never set by users):
  *   HBSIM_CP_FAULT=CALL:SITE:N  the CALL-th launch (1-based, per coupler process) runs
  *                               with HBSIM_FAULT=SITE:N; every other launch runs without
- *                               HBSIM_FAULT, so a fault hits exactly one child;
+ *                               HBSIM_FAULT, so a fault hits exactly one child; CALL 0
+ *                               names the persistent workers' starts (each of them then
+ *                               runs with HBSIM_FAULT=SITE:N);
  *   HBSIM_CP_KILL=CALL          the CALL-th launch is killed with SIGKILL as it starts;
  *   HBSIM_CP_SELFKILL=CALL      the coupler kills itself (SIGKILL) after that launch ends.
  * Calls are counted (in the counter the caller passes: no static state) alike for launches

@@ -173,10 +173,12 @@ void cp_protocol_carry_set(cp_protocol *pr, long calls, long starts)
 /* The worker still runs in the start in which it took the accepted state. */
 static int holds(const cp_worker *w, long mem) { return mem > 0 && w->pid > 0 && w->starts == mem; }
 
-void cp_protocol_step_accepted(cp_protocol *pr, int saved)
+/* A checkpoint's saves write what the workers' last calls kept and accept nothing: a step
+ * that fails after them starts its retry from the accepted state. */
+void cp_protocol_step_accepted(cp_protocol *pr)
 {
     if (!pr->mem) return;
-    pr->flow_accept = pr->mech_accept = !saved; /* a checkpoint's saves accepted it already */
+    pr->flow_accept = pr->mech_accept = 1;
 }
 
 /* A call that needs the accepted state of a worker that no longer holds it, and the state
@@ -501,8 +503,8 @@ int cp_protocol_mech(cp_protocol *pr, const cp_mech_call *mc, cp_progress *acc, 
      * accepted); after the worker ended, the SAV when it is a checkpoint's. A checkpoint's
      * save (no sav_in) accepts and writes the model of the worker's last batch. */
     int live = pr->mem && holds(&pr->wm, pr->mech_live), accept = 0;
-    if (pr->mem && (mc->sav_in ? pr->mech_accept && live : 1)) {
-        if (!live) return lost_state(pr, "the mechanics worker (mechsim serve)", "model", mc->n + 1);
+    if (pr->mem && !mc->sav_in && !live) return lost_state(pr, "the mechanics worker (mechsim serve)", "model", mc->n + 1);
+    if (pr->mem && mc->sav_in && pr->mech_accept && live) {
         accept = 1;
         l += cp_sfmt(text + l, sizeof text - (size_t)l, "accept ; the model the last batch left: the accepted step's\n");
     }
@@ -514,7 +516,7 @@ int cp_protocol_mech(cp_protocol *pr, const cp_mech_call *mc, cp_progress *acc, 
         l += cp_sfmt(text + l, sizeof text - (size_t)l, "restore %s\naccept\n", mc->sav_in);
         accept = 1;
     } else if (mc->sav_in) l += cp_sfmt(text + l, sizeof text - (size_t)l, "restore %s\n", mc->sav_in);
-    else if (!pr->mem) l += cp_sfmt(text + l, sizeof text - (size_t)l, "; the model of the accepted iteration, kept by mechsim serve\n");
+    else l += cp_sfmt(text + l, sizeof text - (size_t)l, "; the model of the accepted iteration, kept by mechsim serve\n");
     /* `-`: the block passed in memory (exchange/xblock.h; mechsim serve's frames) */
     const char *f2m = mc->f2m_blk ? "-" : mc->f2m, *m2f = mc->m2f_out ? "-" : mc->m2f;
     if (f2m) l += cp_sfmt(text + l, sizeof text - (size_t)l, "import %s\nsolve%s\n", f2m, ratio);
@@ -571,13 +573,15 @@ int cp_protocol_mech(cp_protocol *pr, const cp_mech_call *mc, cp_progress *acc, 
     return CM_OK;
 }
 
-int cp_protocol_flow_save_begin(cp_protocol *pr, long n, int k, long session, cp_progress *acc)
+/* accepted: the worker's accepted state (`save --accepted`), else the end state its last
+ * call kept (which becomes the accepted one). */
+static int save_begin(cp_protocol *pr, long n, int k, long session, int accepted, cp_progress *acc)
 {
     char line[CP_PATHN + 32];
-    /* the kept end state of the worker's last call, which becomes its accepted state */
-    if (pr->mem && !holds(&pr->wf, pr->flow_live)) return lost_state(pr, "the flow worker (flowsim serve)", "flow state", n + 1);
+    if (pr->mem && !holds(&pr->wf, accepted ? pr->flow_mem : pr->flow_live))
+        return lost_state(pr, "the flow worker (flowsim serve)", "flow state", n + 1);
     cp_sfmt(pr->save_path, sizeof pr->save_path, "%s/work/flow_%06ld_%02d_s%ld.h5", pr->run, n, k, session);
-    ex_flow_save a = {pr->save_path, 1, 0};
+    ex_flow_save a = {pr->save_path, 1, accepted};
     ex_argv v;
     CM_TRY(ex_flow_save_argv(&a, &v));
     CM_TRY(ex_argv_line(&v, 0, line, sizeof line));
@@ -586,6 +590,25 @@ int cp_protocol_flow_save_begin(cp_protocol *pr, long n, int k, long session, cp
     acc->w_io += cm_wall_s() - t0;
     pr->save_sent = rc == CM_OK;
     return rc;
+}
+
+int cp_protocol_flow_save_begin(cp_protocol *pr, long n, int k, long session, cp_progress *acc)
+{
+    return save_begin(pr, n, k, session, 0, acc);
+}
+
+int cp_protocol_save_accepted(cp_protocol *pr, long n, int k, long session, const char *logdir, cp_progress *acc)
+{
+    if (!pr->mem) CM_FAIL(CM_ERR_INTERNAL, "cp_protocol_save_accepted: the state is not in the workers' memory");
+    /* a step accepted and no call since: the workers' last calls kept it (*_accept) */
+    CM_TRY(save_begin(pr, n, k, session, !pr->flow_accept, acc));
+    char sav[CP_PATHN];
+    cp_sfmt(sav, sizeof sav, "%s/work/mech_%06ld_%02d_s%ld.sav", pr->run, n, k, session);
+    const cp_mech_call mc = {n, k, 0, logdir, sav, NULL, NULL, sav, NULL, NULL, 0, NULL};
+    cp_call_info ci;
+    int rc = cp_protocol_mech(pr, &mc, acc, &ci, NULL, 0); /* [accept] restore - / save SAV */
+    int rc2 = cp_protocol_flow_save_end(pr, acc);
+    return rc ? rc : rc2;
 }
 
 int cp_protocol_flow_save_end(cp_protocol *pr, cp_progress *acc)
@@ -599,7 +622,6 @@ int cp_protocol_flow_save_end(cp_protocol *pr, cp_progress *acc)
     acc->w_io += cm_wall_s() - t0;
     pr->flow_saves++;
     pr->flow_kept = 0;
-    if (pr->mem && !rc && res.exit_code == 0 && !res.timed_out) pr->flow_mem = pr->wf.starts;
     if (!rc && (res.timed_out || res.exit_code != 0)) {
         /* killed or over its time: transient, as a call's (the step is retried) */
         pr->transient = res.timed_out || res.exit_code < 0;

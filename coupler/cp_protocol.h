@@ -68,17 +68,17 @@ int cp_protocol_pipe(const cp_protocol *pr);
 /* state_files = checkpoints with serial persistent workers (cp_config.h): the accepted step's
  * flow state and model stay in the workers' memory (flowsim serve's --accept and `--state
  * -`, mechsim's batch `accept` and `restore -`), written only by the saves of a checkpoint
- * (cp_protocol_flow_save_begin and a mechanics call without sav_in: they accept what the
- * workers' last calls ended with). After a step is accepted without those saves,
- * cp_protocol_step_accepted(pr, 0): the workers' next calls accept it first (with the
- * saves: 1). An `error` reply leaves a worker running; a worker that ended has lost its
- * accepted state: its next call starts from the file the call names if that is on disk
- * (state_on_disk, sav_on_disk), else fails with CM_ERR_IO and cp_protocol_lost() set (the
- * run goes back to its last checkpoint). cp_protocol_carry_get / _set: the test hooks' call
- * count and the worker starts, carried into the session that goes back (its summary counts
- * them all). */
+ * (cp_protocol_flow_save_begin and a mechanics call without sav_in: they write what the
+ * workers' last calls ended with and accept nothing, so that a step failing after them
+ * retries from the accepted state). Once a step is accepted, cp_protocol_step_accepted():
+ * the workers' next calls accept it first. An `error` reply leaves a worker running; a
+ * worker that ended has lost its accepted state: its next call starts from the file the
+ * call names if that is on disk (state_on_disk, sav_on_disk), else fails with CM_ERR_IO and
+ * cp_protocol_lost() set (the run goes back to its last checkpoint). cp_protocol_carry_get /
+ * _set: the test hooks' call count and the worker starts, carried into the session that
+ * goes back (its summary counts them all). cp_protocol_save_accepted: below. */
 int cp_protocol_in_memory(const cp_protocol *pr);
-void cp_protocol_step_accepted(cp_protocol *pr, int saved);
+void cp_protocol_step_accepted(cp_protocol *pr);
 int cp_protocol_lost(const cp_protocol *pr);
 void cp_protocol_carry_get(const cp_protocol *pr, long *calls, long *starts);
 void cp_protocol_carry_set(cp_protocol *pr, long calls, long starts);
@@ -161,6 +161,10 @@ int cp_protocol_flow_save(cp_protocol *pr, long n, int k, long session, cp_progr
  * reply awaited. _end after a failed _begin, or without one, is a no-op. */
 int cp_protocol_flow_save_begin(cp_protocol *pr, long n, int k, long session, cp_progress *acc);
 int cp_protocol_flow_save_end(cp_protocol *pr, cp_progress *acc);
+/* state_files = checkpoints: the accepted step n (iteration k) written from the workers'
+ * memory as RUN/work/flow_N_K_sS.h5 and RUN/work/mech_N_K_sS.sav (its batch file in
+ * logdir), for a checkpoint after the step (a failed session's end: coupler/cp_run.c). */
+int cp_protocol_save_accepted(cp_protocol *pr, long n, int k, long session, const char *logdir, cp_progress *acc);
 
 /* Overlap: the loop's file work that the next call does not read (the commit of the step
  * just accepted: coupler/cp_run.c), done while a persistent worker computes. fn(ctx) is run

@@ -737,7 +737,7 @@ static int accept_step(cp_ctx *x, long n, double t, double dt, double dt_next, c
         cp_rundir_empty_work(x->rd);
         x->disk_step = n;
     } else CM_TRY(cp_rundir_step_names(x->rd, n, k, &sf)); /* in the workers' memory only: no files */
-    cp_protocol_step_accepted(x->pr, so->ckpt);
+    cp_protocol_step_accepted(x->pr);
     x->pend.before = *p;
     cp_rundir_record_step(x->rd, p, &sf, n, t, dt_next);
     p->res_final = c->scheme == CP_TIME_STEP ? NAN : fmax(so->r_phi / c->tol_phi, so->r_p / c->tol_p_pa);
@@ -970,6 +970,40 @@ static int loop(cp_ctx *x)
     return CM_OK;
 }
 
+/* A failed session's end is a checkpoint (state_files = checkpoints): the last accepted
+ * step, when no checkpoint holds it yet and the workers still hold it in memory, is written
+ * from there and committed, so that the steps since the last checkpoint are kept. Best
+ * effort: without it the run stays at that checkpoint (a note says so). */
+static void checkpoint_at_failure(cp_ctx *x)
+{
+    const cp_progress *cm = cp_rundir_committed(x->rd);
+    long n = x->pend.rec.step;
+    int k = x->pend.k;
+    if (!cp_protocol_in_memory(x->pr) || x->pend.on || n <= cm->step || n <= x->disk_step) return;
+    char logdir[PATHN];
+    cp_sfmt(logdir, sizeof logdir, "%s/logs/checkpoint_s%ld", x->run, x->pg.sessions);
+    cp_progress rec = x->pend.rec;
+    cp_step_files sf;
+    cm_error_clear();
+    int rc = cm_mkdir_p(logdir);
+    if (!rc) rc = cp_protocol_save_accepted(x->pr, n, k, x->pg.sessions, logdir, &x->pg);
+    if (!rc) rc = cp_rundir_promote_files(x->rd, n, k, x->pg.sessions, &sf);
+    if (!rc) rc = cp_rundir_hash_files(x->rd, n, k, &sf);
+    if (!rc) {
+        cp_rundir_record_hashes(&rec, &sf);
+        rc = cp_rundir_commit(x->rd, &rec, 1);
+    }
+    if (!rc) {
+        cp_rundir_after_commit(x->rd, &x->pend.before, &rec, k, x->cfg.keep_last, x->cfg.max_iter);
+        x->disk_step = n;
+        say(x, "the session ends with a checkpoint of step %ld, its last accepted one", n);
+    } else {
+        say(x, "no checkpoint at the session's end (%s): the run stays at the checkpoint of step %ld", cm_error_msg(),
+            cm->step);
+    }
+    cp_rundir_empty_work(x->rd);
+}
+
 static int finish(cp_ctx *x, int rc)
 {
     char msg[8192];
@@ -980,6 +1014,7 @@ static int finish(cp_ctx *x, int rc)
         rc = frc;
         cp_sfmt(msg, sizeof msg, "%s", cm_error_msg());
     }
+    if (rc && !frc && !x->rollback) checkpoint_at_failure(x);
     if (rc) cp_rundir_back_to_commit(x->rd, &x->pg, x->quiet);
     cp_sfmt(x->pg.status, sizeof x->pg.status, "%s", rc ? "failed" : "ok");
     if (!rc) {

@@ -66,9 +66,9 @@ void ex_flow_step_init(ex_flow_step *a);
 const ex_opt *ex_flow_step_options(size_t *n);
 
 /* ---- save STATE [--no-sync] [--accepted] (flowsim serve) ----
- * Writes the state the last call kept (--defer-save), which becomes the worker's accepted
- * state; with --accepted, the accepted state itself (a step's --accept or an earlier save
- * made it; the kept one, if any, is left as it is). */
+ * Writes the state the last call kept (--defer-save), which stays kept (the next call's
+ * --accept makes it the worker's accepted state); with --accepted, the accepted state itself
+ * (the last --accept or --state FILE set it). */
 typedef struct {
     const char *state;
     int no_sync;

@@ -252,8 +252,8 @@ typedef struct {
     fs_sim *spare[N_SPARE]; /* simulations of earlier calls, for reuse (or NULL) */
     fs_sim *kept;       /* the end state of the last call, when it deferred its save */
     /* the accepted state (the coupler's last accepted step), in memory: set by a call's
-     * --state FILE (the state it read), by --accept or a `save` (the kept end state), taken
-     * by --state - and written by `save STATE --accepted`; its bytes are unused */
+     * --state FILE (the state it read) or --accept (the kept end state), taken by --state -
+     * and written by `save STATE --accepted`; its bytes are unused */
     serve_entry acc;
     int acc_on;
     const ex_xblock *pipe_in;   /* `--mech -`: the mech_to_flow block received with the line (not owned) */
@@ -694,7 +694,8 @@ static int parse_run_args(int argc, char **argv, int i0, const char **scene, con
 }
 
 /* `save STATE [--no-sync]`: write the state the last call kept (--defer-save), as that call
- * would have written it; it becomes the kept "written" start state. */
+ * would have written it; the file's bytes become a cached start state, and the state stays
+ * kept for the next call's --accept. `save STATE --accepted`: write the accepted state. */
 static void serve_save(const fs_model *m, serve_cache *sc, int argc, char **argv, FILE *out, cm_fault *fault)
 {
     ex_flow_save sv;
@@ -712,7 +713,6 @@ static void serve_save(const fs_model *m, serve_cache *sc, int argc, char **argv
     }
     if (!sc->kept) { ex_serve_reply(out, 2, "no state kept (the last call did not pass --defer-save, or failed)"); return; }
     int rc = fs_restart_write(sv.state, sc->kept, &io);
-    if (!rc) rc = acc_set(sc, sc->kept); /* the state saved is the accepted one */
     if (rc) {
         int ec = fail(rc, "save");
         ex_serve_reply(out, ec, cm_error_msg());
@@ -725,8 +725,8 @@ static void serve_save(const fs_model *m, serve_cache *sc, int argc, char **argv
         sc->e[1] = w;
     } else entry_free(sc, &w);
     cm_error_clear();
-    sim_recycle(sc, sc->kept);
-    sc->kept = NULL;
+    /* still kept: the coupler accepts it with its next call (--accept), or drops it (a step
+     * that failed after the save: the next call starts from the accepted state) */
     sc->saves++;
     ex_serve_reply(out, 0, NULL);
 }

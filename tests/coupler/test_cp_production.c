@@ -62,7 +62,10 @@ static const char *prod_scene(const char *dir)
         "[mech_boundary WELLBORE]\nface = xmin\ntype = roller\n\n[mech_boundary FAR]\nface = xmax\ntype = roller\n\n"
         "[mech_boundary BASE]\nface = zmin\ntype = fixed\n\n"
         "[mech_boundary SEAFLOOR]\nface = zmax\ntype = traction\npressure_pa = sea\n\n"
-        "[coupling]\nscheme = jacobian\ndt_init_s = 10\ndt_max_s = 10\ntol_porosity = 1e-7\ntol_pressure_pa = 100\n");
+        "[coupling]\nscheme = jacobian\ndt_init_s = 10\ndt_max_s = 10\ntol_porosity = 1e-7\ntol_pressure_pa = 100\n"
+        /* every step a checkpoint: progress.json then holds each step (with persistent workers
+         * only a checkpoint commits: coupler/cp_protocol.h), where the resume below is killed */
+        "checkpoint_interval_s = 0\n");
     return path;
 }
 

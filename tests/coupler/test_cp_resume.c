@@ -181,27 +181,34 @@ TEST(cp_resume_identical_at_kill_points_predictor)
     resume_at_kill_points("persistent", "predictor = linear\n");
 }
 
-/* Progress of a stopped run: step, time and the history's rows agree with a prefix of the
- * clean run, no step was cut. */
-static void stopped_at_a_commit(const char *clean, const char *run, const char *what)
+/* history.csv of a stopped run: the header and `step` rows, those of the clean run. */
+static void stopped_prefix(const char *clean, const char *run, long step)
 {
-    char pj[8192], h[4096], hc[4096];
-    snprintf(pj, sizeof pj, "%s/progress.json", run);
+    char h[8192], hc[8192];
     snprintf(h, sizeof h, "%s/history.csv", run);
     snprintf(hc, sizeof hc, "%s/history.csv", clean);
-    long step = (long)t_json_num(pj, "step");
-    CHECK(t_json_num(pj, "counts.dt_cuts") == 0);
     char *a = slurp(h), *b = slurp(hc);
     CHECK(a && b);
     long rows = -1;
     for (const char *c = a; *c; c++) rows += *c == '\n';
-    CHECK_MSG(rows == step, "%s: history.csv has %ld rows, progress.json step %ld", what, rows, step);
-    int prefix = !strncmp(a, b, strlen(a));
+    CHECK_MSG(rows == step, "%s: history.csv has %ld rows, progress.json step %ld", run, rows, step);
+    CHECK_MSG(!strncmp(a, b, strlen(a)), "%s: history.csv is not a prefix of the clean run's", run);
     free(a);
     free(b);
-    CHECK_MSG(prefix, "%s: history.csv is not a prefix of the clean run's", what);
+}
+
+/* Progress of a stopped run: step, time and the history's rows agree with a prefix of the
+ * clean run, no step was cut. */
+static void stopped_at_a_commit(const char *clean, const char *run, const char *what)
+{
+    char pj[8192];
+    snprintf(pj, sizeof pj, "%s/progress.json", run);
+    long step = (long)t_json_num(pj, "step");
+    CHECK_MSG(t_json_num(pj, "counts.dt_cuts") == 0, "%s", what);
+    stopped_prefix(clean, run, step);
     CHECK(step < 3);
 }
+
 
 TEST(cp_child_write_failure_stops_keeps_state_resumes)
 {
@@ -489,6 +496,47 @@ TEST(cp_killed_worker_goes_back_to_the_last_checkpoint)
            back, in_place);
     CHECK(back >= 2);
     CHECK(in_place >= 1);
+}
+
+/* A session that fails with its workers alive ends with a checkpoint of its last accepted
+ * step (state_files = checkpoints: written from the workers' memory, coupler/cp_run.c
+ * checkpoint_at_failure), so the steps since the last checkpoint are kept. The failure: a
+ * worker's N-th rename fails (HBSIM_CP_FAULT=0:rename:N, call 0 the workers' start: every
+ * worker runs with HBSIM_FAULT=rename:N), for a few N, so that one lands in the saves of
+ * the step-4 checkpoint after step 3 (no checkpoint) was accepted. Each stopped run holds a
+ * prefix of the uninterrupted history as far as progress.json says, and its resume ends
+ * byte-identical to it. */
+TEST(cp_failed_session_ends_with_a_checkpoint)
+{
+    const char *d = t_tmpdir();
+    char out[16384], clean[4096], r[4096], pj[8192];
+    const char *sc = tiny_scene(d, "fail", "checkpoint_steps = 2\ncheckpoint_interval_s = 1e9\n");
+    CHECK_INT(t_run(out, sizeof out, "sed -i 's/^t_end_s = 400$/t_end_s = 1000/' %s", sc), 0);
+    snprintf(clean, sizeof clean, "%s/clean", d);
+    CHECK_MSG(t_run(out, sizeof out, "%s/coupler run %s --out %s --workers persistent --quiet", t_bin(), sc, clean) == 0,
+              "%s", out);
+    int kept = 0, failed = 0;
+    for (int nth = 2; nth <= 6; nth++) {
+        snprintf(r, sizeof r, "%s/f%d", d, nth);
+        int rc = t_run(out, sizeof out, "HBSIM_CP_FAULT=0:rename:%d %s/coupler run %s --out %s --workers persistent 2>&1",
+                       nth, t_bin(), sc, r);
+        if (rc == 0) { same_history(clean, r, "no fault hit"); continue; }
+        CHECK_MSG(rc == 1, "rename %d: exit %d: %.2000s", nth, rc, out);
+        CHECK_HAS(out, "injected fault");
+        failed++;
+        snprintf(pj, sizeof pj, "%s/progress.json", r);
+        long step = (long)t_json_num(pj, "step");
+        if (strstr(out, "the session ends with a checkpoint of step 3")) {
+            kept++;
+            CHECK_INT(step, 3); /* not the checkpoint of step 2 */
+            CHECK_INT(t_run(out, sizeof out, "cd %s && test -f state/flow_000003.h5 && test -f mech/mech_000003.sav", r), 0);
+        }
+        stopped_prefix(clean, r, step);
+        CHECK_MSG(t_run(out, sizeof out, "%s/coupler resume %s --quiet", t_bin(), r) == 0, "rename %d: %s", nth, out);
+        same_history(clean, r, "resumed after the fault");
+    }
+    t_info("%d runs stopped by the fault, %d ended with a checkpoint of step 3", failed, kept);
+    CHECK(kept >= 1);
 }
 
 /* bin_dir with a flowsim that passes `check` and fails every `step`/`serve` with exit 2 */
