@@ -8,7 +8,7 @@
  *                                  M2F, save the state, write the flow->mech file. The
  *                                  options (--state, --mech, --export, --scheme, --step,
  *                                  --iter, --dt, --summary, --no-sync, --newton, --iterate,
- *                                  --defer-save) are described once, in exchange/cmdline.c's
+ *                                  --defer-save, --accept) are described once, in exchange/cmdline.c's
  *                                  table, which the coupler builds its calls from and which
  *                                  `flowsim --help` prints; the summary's keys are
  *                                  exchange/summary.c's schema. With wells, the summary
@@ -22,7 +22,11 @@
  *                                  is made between calls (see serve_cache). A call with
  *                                  --defer-save keeps its end state instead of writing it;
  *                                  a later line `save STATE [--no-sync]` writes it (the
- *                                  coupler's accepted iteration: one state file a step)
+ *                                  coupler's accepted iteration at a checkpoint). The
+ *                                  worker's accepted state: --state FILE sets it (the state
+ *                                  read), --accept (the kept end state, the coupler's
+ *                                  accepted step), --state - starts from it, `save STATE
+ *                                  --accepted` writes it (docs/architecture.md 8, 10)
  *   flowsim --help | --version
  * Exit codes: 0 ok, 1 runtime failure, 2 bad input, 3 did not converge.
  */
@@ -58,7 +62,9 @@ static void usage(FILE *f)
         "       flowsim step SCENE --to T_S --save STATE [OPTIONS]   (the coupler's call)\n"
         "       flowsim serve SCENE   (then step's options after SCENE, one call a line on stdin;\n"
         "                    replies ok | error CODE MESSAGE on stdout; EOF or quit ends it;\n"
-        "                    --defer-save keeps the end state for a later line `save STATE [--no-sync]`)\n"
+        "                    --defer-save keeps the end state for a later line `save STATE [--no-sync]`;\n"
+        "                    --accept makes it the accepted state, --state - starts from that,\n"
+        "                    `save STATE --accepted` writes it)\n"
         "       flowsim --help | --version\n"
         "step's options (exchange/cmdline.h):\n");
     ex_opts_usage(f, o, n, "  ");

@@ -50,7 +50,8 @@ static const char *BATCH_HELP =
     "usage: mechsim batch FILE [--summary PATH] [--no-sync] [--brief]\n"
     "One command a line (';' or '#' comments):\n"
     "  restore FILE | import FILE | solve [ratio=R] [steps=N] | export FILE | save FILE |\n"
-    "  results FILE | history NAME QUANTITY [zone=N|node=N] | print ratio|summary|history|zone N|node N\n"
+    "  results FILE | history NAME QUANTITY [zone=N|node=N] | print ratio|summary|history|zone N|node N |\n"
+    "  accept (a copy of the model becomes the session's accepted one) | restore - (a copy of that)\n"
     "The file is checked completely before it runs (bad lines: exit 2 with FILE:LINE).\n"
     "A failed solve stops the file (exit 3) before any later save.\n"
     "Every file is written to a temporary name and renamed; --no-sync leaves out the fsyncs\n"
@@ -65,7 +66,8 @@ static const char *SERVE_HELP =
     "a file that does not begin with `restore` goes on with the model the previous batch left\n"
     "(e.g. a lone `save FILE`), and a `restore` of a SAV whose bytes are those of the last one\n"
     "restored copies the model read then. One reply line on stdout: ok | error CODE MESSAGE\n"
-    "(CODE the exit code batch would have). EOF or quit ends it.\n";
+    "(CODE the exit code batch would have). EOF or quit ends it. The accepted model (`accept`,\n"
+    "`restore -`) stays in memory between batches: the coupler's accepted step between checkpoints.\n";
 
 static int fail(int rc, const char *what)
 {

@@ -173,6 +173,13 @@ static void resume_at_kill_points(const char *workers, const char *extra)
 
 TEST(cp_resume_identical_at_kill_points_spawn) { resume_at_kill_points("spawn", NULL); }
 TEST(cp_resume_identical_at_kill_points_persistent) { resume_at_kill_points("persistent", NULL); }
+/* state_files = checkpoints with a checkpoint every 2 steps (steps 0, 2 and the last, 3):
+ * kill points between checkpoints resume from the last one (history rows after it cut and
+ * computed again) and at a checkpoint from it, all to the same bytes */
+TEST(cp_resume_identical_at_kill_points_between_checkpoints)
+{
+    resume_at_kill_points("persistent", "checkpoint_steps = 2\ncheckpoint_interval_s = 1e9\n");
+}
 /* predictor = linear: steps 2 and 3 start from an extrapolation of the two steps before, so
  * a resumed run must find the step before's accepted mech_to_flow again (coupler/cp_run.c
  * predict_resume) */

@@ -194,20 +194,72 @@ TEST(cp_workers_flowsim_serve_keys_states_by_content)
               "%s", out);
     CHECK_MSG(t_run(out, sizeof out, "%s/flowsim step %s --to 300 --state %s/b.h5 --save %s/ref.h5 --export %s/ref_f2m.h5",
                     t_bin(), sc, d, d, d) == 0, "%s", out);
-    /* call 1 keeps its state until `save` writes it (a second `save` has nothing to write);
-     * call 2 starts from that state (memory); then x.h5 is replaced by b.h5 */
+    /* call 1 keeps its state until `save` writes it (a second `save` writes it again: it
+     * stays kept for an --accept); call 2 starts from that state (memory); then x.h5 is
+     * replaced by b.h5 */
     snprintf(log, sizeof log, "%s/serve.log", d);
     CHECK_MSG(t_run(out, sizeof out,
                     "(echo '--to 100 --save %s/x.h5 --defer-save'; echo 'save %s/x.h5'; echo 'save %s/x2.h5'; "
                     "echo '--to 250 --state %s/x.h5 --save %s/junk.h5'; sleep 1; cp %s/x.h5 %s/saved.h5; "
                     "cp %s/b.h5 %s/x.h5; echo '--to 300 --state %s/x.h5 --save %s/y.h5 --export %s/y_f2m.h5') | "
                     "%s/flowsim serve %s 2> %s", d, d, d, d, d, d, d, d, d, d, d, d, t_bin(), sc, log) == 0, "%s", out);
-    CHECK_MSG(!strncmp(out, "ok\nok\nerror 2 ", 14) && strstr(out, "\nok\nok\n") != NULL, "%s", out);
+    CHECK_MSG(!strcmp(out, "ok\nok\nok\nok\nok\n"), "%s", out);
     CHECK_MSG(t_run(out, sizeof out, "%s/exchange diff %s/ref_f2m.h5 %s/y_f2m.h5", t_bin(), d, d) == 0, "%s", out);
-    CHECK_MSG(t_run(out, sizeof out, "grep -c 'from memory 1 times, read 1 times.*1 deferred saves' %s", log) == 0, "%s", out);
+    CHECK_MSG(t_run(out, sizeof out, "grep -c 'from memory 1 times, read 1 times.*2 deferred saves' %s", log) == 0, "%s", out);
+    CHECK_MSG(t_run(out, sizeof out, "h5diff %s/a.h5 %s/x2.h5", d, d) == 0, "%s", out);
     /* the deferred save wrote what `flowsim step` wrote (h5diff: same data; it does see a change) */
     CHECK_MSG(t_run(out, sizeof out, "h5diff %s/a.h5 %s/saved.h5", d, d) == 0, "%s", out);
     CHECK_MSG(t_run(out, sizeof out, "h5diff -q %s/a.h5 %s/b.h5", d, d) != 0, "%s", out);
+}
+
+/* The workers' accepted state (docs/architecture.md 8): flowsim serve's --accept makes the
+ * end state the last call kept the accepted one, `--state -` starts from it and `save
+ * --accepted` writes it; mechsim's batch `accept` keeps a copy of the model and `restore -`
+ * gives a copy of that. Held to the files: the state written from memory has the data
+ * `flowsim step` wrote (h5diff), a call from `--state -` exports what the same call from
+ * that file exports, a retry from it the same again, and a batch from `restore -` what the
+ * batch from the SAV exports (exchange diff); without an accepted state, exit 2. */
+TEST(cp_workers_accepted_state_in_memory_equals_the_files)
+{
+    const char *d = t_tmpdir();
+    static char scb[4096];
+    char out[8192], run[4096], f2m[8192], sav[8192];
+    const char *sc = short_report(scb, sizeof scb, d, "rep", "1", NULL);
+    CHECK_MSG(t_run(out, sizeof out, "%s/flowsim step %s --to 100 --save %s/a.h5", t_bin(), sc, d) == 0, "%s", out);
+    CHECK_MSG(t_run(out, sizeof out, "%s/flowsim step %s --to 200 --state %s/a.h5 --save %s/b.h5 --export %s/b_f2m.h5",
+                    t_bin(), sc, d, d, d) == 0, "%s", out);
+    CHECK_MSG(t_run(out, sizeof out,
+                    "(echo '--state - --to 100 --save %s/j0.h5'; echo '--to 100 --save %s/x.h5 --defer-save'; "
+                    "echo '--to 200 --save %s/y.h5 --accept --state - --export %s/y_f2m.h5 --defer-save'; "
+                    "echo 'save %s/acc.h5 --accepted'; echo '--to 200 --state - --save %s/z.h5 --export %s/z_f2m.h5'; "
+                    "echo '--to 300 --state - --save %s/j1.h5 --accept') | %s/flowsim serve %s 2>/dev/null",
+                    d, d, d, d, d, d, d, d, t_bin(), sc) == 0, "%s", out);
+    CHECK_MSG(!strncmp(out, "error 2 ", 8) && strstr(out, "\nok\nok\nok\nok\nerror 2 ") != NULL, "%s", out);
+    CHECK_MSG(t_run(out, sizeof out, "h5diff %s/a.h5 %s/acc.h5", d, d) == 0, "%s", out);
+    CHECK_MSG(t_run(out, sizeof out, "%s/exchange diff %s/b_f2m.h5 %s/y_f2m.h5", t_bin(), d, d) == 0, "%s", out);
+    CHECK_MSG(t_run(out, sizeof out, "%s/exchange diff %s/b_f2m.h5 %s/z_f2m.h5", t_bin(), d, d) == 0, "%s", out);
+    /* mechsim: a coupled run's first SAV and a flow_to_mech file of it */
+    snprintf(run, sizeof run, "%s/run", d);
+    CHECK_MSG(t_run(out, sizeof out, "%s/coupler run %s --out %s --quiet", t_bin(), sc, run) == 0, "%s", out);
+    snprintf(sav, sizeof sav, "%s/mech/mech_000000.sav", run);
+    CHECK_INT(t_run(out, sizeof out, "ls %s/exchange/step_000001/iter_*/flow_to_mech.h5 | head -1", run), 0);
+    out[strcspn(out, "\n")] = 0;
+    snprintf(f2m, sizeof f2m, "%s", out);
+    char txt[16384], b[4][4096];
+    for (int i = 0; i < 4; i++) snprintf(b[i], sizeof b[i], "%s/b%d.ini", d, i);
+    snprintf(txt, sizeof txt, "restore %s\nimport %s\nsolve\nexport %s/m_ref.h5\n", sav, f2m, d);
+    t_write_text(b[0], txt);
+    snprintf(txt, sizeof txt, "restore %s\naccept\nimport %s\nsolve\nexport %s/m_a.h5\n", sav, f2m, d);
+    t_write_text(b[1], txt);
+    snprintf(txt, sizeof txt, "restore -\nimport %s\nsolve\nexport %s/m_b.h5\n", f2m, d);
+    t_write_text(b[2], txt);
+    t_write_text(b[3], "restore -\n");
+    CHECK_MSG(t_run(out, sizeof out, "%s/mechsim batch %s", t_bin(), b[0]) == 0, "%s", out);
+    CHECK_MSG(t_run(out, sizeof out, "(echo 'batch %s'; echo 'batch %s'; echo 'batch %s') | %s/mechsim serve 2>/dev/null",
+                    b[3], b[1], b[2], t_bin()) == 0, "%s", out);
+    CHECK_MSG(!strncmp(out, "error 2 ", 8) && strstr(out, "\nok\nok\n") != NULL, "%s", out);
+    CHECK_MSG(t_run(out, sizeof out, "%s/exchange diff %s/m_ref.h5 %s/m_a.h5", t_bin(), d, d) == 0, "%s", out);
+    CHECK_MSG(t_run(out, sizeof out, "%s/exchange diff %s/m_ref.h5 %s/m_b.h5", t_bin(), d, d) == 0, "%s", out);
 }
 
 /* keep_iterations = accepted with persistent workers passes the candidates over the workers'
