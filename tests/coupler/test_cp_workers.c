@@ -245,7 +245,7 @@ TEST(cp_workers_accepted_state_in_memory_equals_the_files)
     CHECK_INT(t_run(out, sizeof out, "ls %s/exchange/step_000001/iter_*/flow_to_mech.h5 | head -1", run), 0);
     out[strcspn(out, "\n")] = 0;
     snprintf(f2m, sizeof f2m, "%s", out);
-    char txt[16384], b[4][4096];
+    char txt[32768], b[4][4096];
     for (int i = 0; i < 4; i++) snprintf(b[i], sizeof b[i], "%s/b%d.ini", d, i);
     snprintf(txt, sizeof txt, "restore %s\nimport %s\nsolve\nexport %s/m_ref.h5\n", sav, f2m, d);
     t_write_text(b[0], txt);
