@@ -313,19 +313,24 @@ static void damaged_copy(const char *src, const char *dst, const char *damage)
               "%s: %s", damage, out);
 }
 
+/* Every call the test hooks number in the run of folder clean (cp_proc.h): the launches and
+ * worker calls of both programs, the persistent workers' separate SAV and state saves. */
+static int calls_of(const char *clean)
+{
+    char sj[8192];
+    snprintf(sj, sizeof sj, "%s/summary.json", clean);
+    return (int)(t_json_num(sj, "counts.flow_calls") + t_json_num(sj, "counts.mech_calls") +
+                 t_json_num(sj, "worker_sav_saves") + t_json_num(sj, "worker_state_saves"));
+}
+
 /* The run of sc into k (persistent workers) killed after the last call of its last step
  * but the final results call, i.e. before that step commits, whatever the number of
- * coupling iterations a step takes: the calls counted from the clean run's summary (every
- * call the test hooks number: the launches and worker calls of both programs, the
- * persistent workers' separate SAV and state saves included, cp_proc.h). */
+ * coupling iterations a step takes: the calls counted from the clean run's summary. */
 static void killed_in_the_last_step(const char *sc, const char *clean, const char *k)
 {
-    char out[8192], sj[8192];
-    snprintf(sj, sizeof sj, "%s/summary.json", clean);
-    int calls = (int)(t_json_num(sj, "counts.flow_calls") + t_json_num(sj, "counts.mech_calls") +
-                      t_json_num(sj, "worker_sav_saves") + t_json_num(sj, "worker_state_saves"));
+    char out[8192];
     CHECK_INT(t_run(out, sizeof out, "HBSIM_CP_SELFKILL=%d %s/coupler run %s --out %s --workers persistent --quiet",
-                    calls - 1, t_bin(), sc, k), 128 + 9);
+                    calls_of(clean) - 1, t_bin(), sc, k), 128 + 9);
 }
 
 TEST(cp_resume_refuses_damaged_run_or_recovers_exactly)
@@ -385,6 +390,32 @@ TEST(cp_resume_refuses_damaged_run_or_recovers_exactly)
     same_history(clean, k, "undamaged");
 }
 
+/* killed_in_the_last_step, then progress.json and checkpoint.json hold these steps. */
+static void killed_with_records(const char *sc, const char *clean, const char *k, long progress, long checkpoint)
+{
+    char pj[8192], ck[8192];
+    killed_in_the_last_step(sc, clean, k);
+    snprintf(pj, sizeof pj, "%s/progress.json", k);
+    snprintf(ck, sizeof ck, "%s/checkpoint.json", k);
+    CHECK_INT((long)t_json_num(pj, "step"), progress);
+    CHECK_INT((long)t_json_num(ck, "step"), checkpoint);
+}
+
+/* The 4-step column (t_end_s = 1000: 123.46, 185.19, 277.78, 413.57 s) with a checkpoint
+ * every 2 steps and no wall-time cadence (checkpoints at steps 0, 2 and 4), plus extra
+ * [coupling] lines; its uninterrupted run with persistent workers into clean (n bytes). */
+static const char *four_steps(const char *d, const char *tag, const char *extra, char *clean, size_t n)
+{
+    char out[8192], ex[1024];
+    snprintf(ex, sizeof ex, "checkpoint_steps = 2\ncheckpoint_interval_s = 1e9\n%s", extra ? extra : "");
+    const char *sc = tiny_scene(d, tag, ex);
+    CHECK_INT(t_run(out, sizeof out, "sed -i 's/^t_end_s = 400$/t_end_s = 1000/' %s", sc), 0);
+    snprintf(clean, n, "%s/clean", d);
+    CHECK_MSG(t_run(out, sizeof out, "%s/coupler run %s --out %s --workers persistent --quiet", t_bin(), sc, clean) == 0,
+              "%s", out);
+    return sc;
+}
+
 /* Durable checkpoints ([coupling] checkpoint_steps = 2, no wall-time cadence): the tiny
  * column to t_end = 1000 s is 4 steps (123.46, 185.19, 277.78, 413.57 s), checkpoints at
  * steps 0, 2 and 4 (the last step always). Killed in step 4, the run has committed step 3
@@ -399,21 +430,14 @@ TEST(cp_power_loss_resumes_from_the_last_durable_checkpoint)
     char out[8192], clean[4096], k[4096], r[8192], sj[8192], ck[8192];
     /* state_files = every_step: persistent workers that write every step's state and SAV
      * (as spawn and MPI workers always do), so that a step between checkpoints commits */
-    const char *sc = tiny_scene(d, "ckpt", "checkpoint_steps = 2\ncheckpoint_interval_s = 1e9\nstate_files = every_step\n");
-    CHECK_INT(t_run(out, sizeof out, "sed -i 's/^t_end_s = 400$/t_end_s = 1000/' %s", sc), 0);
-    snprintf(clean, sizeof clean, "%s/clean", d);
-    CHECK_MSG(t_run(out, sizeof out, "%s/coupler run %s --out %s --workers persistent --quiet", t_bin(), sc, clean) == 0,
-              "%s", out);
+    const char *sc = four_steps(d, "ckpt", "state_files = every_step\n", clean, sizeof clean);
     snprintf(sj, sizeof sj, "%s/summary.json", clean);
     CHECK(t_json_num(sj, "counts.steps") == 4);
     snprintf(ck, sizeof ck, "%s/checkpoint.json", clean);
     CHECK(t_json_num(ck, "step") == 4); /* the last step is a checkpoint */
     snprintf(k, sizeof k, "%s/killed", d);
-    killed_in_the_last_step(sc, clean, k);
-    snprintf(sj, sizeof sj, "%s/progress.json", k);
+    killed_with_records(sc, clean, k, 3, 2);
     snprintf(ck, sizeof ck, "%s/checkpoint.json", k);
-    CHECK(t_json_num(sj, "step") == 3);
-    CHECK(t_json_num(ck, "step") == 2);
     CHECK_MSG(!strcmp(t_json_str(ck, "flow_state"), "state/flow_000002.h5"), "%s", t_json_str(ck, "flow_state"));
     CHECK_INT(t_run(out, sizeof out, "cd %s && test -f state/flow_000002.h5 && test -f mech/mech_000002.sav", k), 0);
     snprintf(r, sizeof r, "%s/lost", d);
@@ -438,23 +462,15 @@ TEST(cp_power_loss_resumes_from_the_last_durable_checkpoint)
 TEST(cp_kill_between_checkpoints_resumes_from_the_last_one)
 {
     const char *d = t_tmpdir();
-    char out[8192], clean[4096], k[4096], sj[8192], ck[8192];
-    const char *sc = tiny_scene(d, "mem", "checkpoint_steps = 2\ncheckpoint_interval_s = 1e9\n");
-    CHECK_INT(t_run(out, sizeof out, "sed -i 's/^t_end_s = 400$/t_end_s = 1000/' %s", sc), 0);
-    snprintf(clean, sizeof clean, "%s/clean", d);
-    CHECK_MSG(t_run(out, sizeof out, "%s/coupler run %s --out %s --workers persistent --quiet", t_bin(), sc, clean) == 0,
-              "%s", out);
+    char out[8192], clean[4096], k[4096], sj[8192];
+    const char *sc = four_steps(d, "mem", NULL, clean, sizeof clean);
     snprintf(sj, sizeof sj, "%s/summary.json", clean);
     CHECK(t_json_num(sj, "counts.steps") == 4);
     /* two checkpoints wrote a state and a SAV (steps 2 and 4), not four steps */
     CHECK_INT((int)t_json_num(sj, "worker_state_saves"), 2);
     CHECK_INT((int)t_json_num(sj, "worker_sav_saves"), 2);
     snprintf(k, sizeof k, "%s/killed", d);
-    killed_in_the_last_step(sc, clean, k);
-    snprintf(sj, sizeof sj, "%s/progress.json", k);
-    snprintf(ck, sizeof ck, "%s/checkpoint.json", k);
-    CHECK(t_json_num(sj, "step") == 2);
-    CHECK(t_json_num(ck, "step") == 2);
+    killed_with_records(sc, clean, k, 2, 2);
     CHECK_INT(t_run(out, sizeof out, "cd %s && test -f state/flow_000002.h5 && test -f mech/mech_000002.sav && "
                     "test ! -e state/flow_000003.h5 && test ! -e mech/mech_000003.sav && "
                     "ls exchange/step_000003/iter_*/flow_to_mech.h5 exchange/step_000003/iter_*/mech_to_flow.h5 && "
@@ -474,15 +490,8 @@ TEST(cp_killed_worker_goes_back_to_the_last_checkpoint)
 {
     const char *d = t_tmpdir();
     char out[16384], clean[4096], r[4096], sj[8192];
-    const char *sc = tiny_scene(d, "wk", "checkpoint_steps = 2\ncheckpoint_interval_s = 1e9\n");
-    CHECK_INT(t_run(out, sizeof out, "sed -i 's/^t_end_s = 400$/t_end_s = 1000/' %s", sc), 0);
-    snprintf(clean, sizeof clean, "%s/clean", d);
-    CHECK_MSG(t_run(out, sizeof out, "%s/coupler run %s --out %s --workers persistent --quiet", t_bin(), sc, clean) == 0,
-              "%s", out);
-    snprintf(sj, sizeof sj, "%s/summary.json", clean);
-    int calls = (int)(t_json_num(sj, "counts.flow_calls") + t_json_num(sj, "counts.mech_calls") +
-                      t_json_num(sj, "worker_sav_saves") + t_json_num(sj, "worker_state_saves"));
-    int back = 0, in_place = 0;
+    const char *sc = four_steps(d, "wk", NULL, clean, sizeof clean);
+    int calls = calls_of(clean), back = 0, in_place = 0;
     for (int call = 3; call <= calls; call += 2) {
         snprintf(r, sizeof r, "%s/k%02d", d, call);
         int rc = t_run(out, sizeof out, "HBSIM_CP_KILL=%d %s/coupler run %s --out %s --workers persistent 2>&1", call,
@@ -517,11 +526,7 @@ TEST(cp_failed_session_ends_with_a_checkpoint)
 {
     const char *d = t_tmpdir();
     char out[16384], clean[4096], r[4096], pj[8192];
-    const char *sc = tiny_scene(d, "fail", "checkpoint_steps = 2\ncheckpoint_interval_s = 1e9\n");
-    CHECK_INT(t_run(out, sizeof out, "sed -i 's/^t_end_s = 400$/t_end_s = 1000/' %s", sc), 0);
-    snprintf(clean, sizeof clean, "%s/clean", d);
-    CHECK_MSG(t_run(out, sizeof out, "%s/coupler run %s --out %s --workers persistent --quiet", t_bin(), sc, clean) == 0,
-              "%s", out);
+    const char *sc = four_steps(d, "fail", NULL, clean, sizeof clean);
     int kept = 0, failed = 0;
     for (int nth = 2; nth <= 6; nth++) {
         snprintf(r, sizeof r, "%s/f%d", d, nth);
