@@ -522,10 +522,12 @@ int cp_protocol_mech(cp_protocol *pr, const cp_mech_call *mc, cp_progress *acc, 
     if (f2m) l += cp_sfmt(text + l, sizeof text - (size_t)l, "import %s\nsolve%s\n", f2m, ratio);
     if (m2f) l += cp_sfmt(text + l, sizeof text - (size_t)l, "export %s\n", m2f);
     if (mc->sav_out) l += cp_sfmt(text + l, sizeof text - (size_t)l, "save %s\n", mc->sav_out);
+    /* the run's final results call: restore, results, nothing imported or saved */
+    const int final = mc->results && mc->sav_in && !mc->f2m && !mc->sav_out;
     /* a step's results: no sidecar (RUN/run.xmf of `exchange xdmf RUN` covers them; ~5M
      * instructions a step to re-read the file for it); the run's final results keep theirs */
     if (mc->results)
-        l += cp_sfmt(text + l, sizeof text - (size_t)l, "results %s%s\n", mc->results, mc->sav_out ? " xdmf=no" : "");
+        l += cp_sfmt(text + l, sizeof text - (size_t)l, "results %s%s\n", mc->results, final ? "" : " xdmf=no");
     double t0 = cm_wall_s();
     cp_sfmt(ini, sizeof ini, "%s/a%d_i%02d_%s.ini", mc->logdir, mc->attempt, mc->k, what);
     CM_TRY(write_scratch(ini, text, (size_t)l));
@@ -540,7 +542,7 @@ int cp_protocol_mech(cp_protocol *pr, const cp_mech_call *mc, cp_progress *acc, 
     b.no_sync = 1; /* see cp_protocol_flow */
     /* the stress paths (one value a solve of the run) only in the final results call's
      * summary: in every iteration's they grew with the run (~2M instructions a call at 100 steps) */
-    b.brief = !(mc->results && !mc->sav_out);
+    b.brief = !final;
     ex_argv v;
     CM_TRY(ex_mech_batch_argv(&b, pr->mechsim, &v));
     cp_call_info ci;

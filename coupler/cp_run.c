@@ -271,7 +271,7 @@ static int mech_call(cp_ctx *x, long n, int k, const char *logdir, int attempt, 
     /* a saved (candidate) state also leaves its mechanics fields beside the iteration's
      * exchange files, so the run's XDMF series has them (exchange/xdmf.h) */
     char mres[PATHN];
-    if (sav_out && !results && x->mres_step &&
+    if ((sav_out || (!sav_in && !f2m)) && !results && x->mres_step &&
         cp_iter_path(x->run, n, k, x->cfg.keep_iter_all, EX_RUN_MECH_RESULTS, mres, sizeof mres) == CM_OK)
         results = mres;
     const int pipe = piped(x) && f2m && m2f;
@@ -585,13 +585,15 @@ static int step_attempt(cp_ctx *x, long n, double t0, double dt, int attempt, st
      * save is sent first, so that it writes while mechsim writes the SAV below */
     int flow_save = !rc && so->ckpt && cp_protocol_flow_kept(x->pr);
     if (flow_save) rc = cp_protocol_flow_save_begin(x->pr, n, so->k_acc, x->pg.sessions, &x->pg);
-    if (!rc && defer && !so->saved && so->ckpt) {
+    /* (between checkpoints a step that reaches an [output] time still writes the accepted
+     * iteration's mechanics results: a call with `results` and no `save`) */
+    if (!rc && defer && !so->saved && (so->ckpt || x->mres_step)) {
         char logdir[PATHN], msav[PATHN], keep[sizeof x->msg_extra];
         cp_sfmt(logdir, sizeof logdir, "%s/logs/step_%06ld", x->run, n);
         cp_sfmt(msav, sizeof msav, "%s/work/mech_%06ld_%02d_s%ld.sav", x->run, n, so->k_acc, x->pg.sessions);
         cp_sfmt(keep, sizeof keep, "%s", x->msg_extra);
         call_info ci;
-        rc = mech_call(x, n, so->k_acc, logdir, attempt, NULL, NULL, NULL, msav, NULL, &ci);
+        rc = mech_call(x, n, so->k_acc, logdir, attempt, NULL, NULL, NULL, so->ckpt ? msav : NULL, NULL, &ci);
         cp_sfmt(x->msg_extra, sizeof x->msg_extra, "%s", keep);
     }
     if (flow_save) {
