@@ -22,6 +22,7 @@ static void check_same_step(const ex_flow_step *a, const ex_flow_step *b)
     CHECK_INT(a->newton, b->newton);
     CHECK_INT(a->no_sync, b->no_sync);
     CHECK_INT(a->defer_save, b->defer_save);
+    CHECK_INT(a->accept, b->accept);
 }
 
 TEST(ex_cmdline_flow_step_round_trip)
@@ -41,6 +42,7 @@ TEST(ex_cmdline_flow_step_round_trip)
     a.summary = "run/logs/a0_i01_flow.json";
     a.no_sync = 1;
     a.defer_save = 1;
+    a.accept = 1;
     ex_argv v;
     CHECK_INT(ex_flow_step_argv(&a, "bin/flowsim", &v), CM_OK);
     CHECK(!strcmp(v.argv[0], "bin/flowsim") && !strcmp(v.argv[1], "step") && !strcmp(v.argv[2], "cases/s.ini"));
@@ -144,7 +146,14 @@ TEST(ex_cmdline_mech_batch_save_reply)
     CHECK(!strcmp(line, "save run/state/flow_000004.h5 --no-sync"));
     CHECK_INT(ex_serve_split(line, w, 16, &n), CM_OK);
     CHECK_INT(ex_flow_save_parse(n, w, &t), CM_OK);
-    CHECK(same_str(t.state, s.state) && t.no_sync == 1);
+    CHECK(same_str(t.state, s.state) && t.no_sync == 1 && t.accepted == 0);
+    s.accepted = 1; /* the worker's accepted state (session 11) */
+    CHECK_INT(ex_flow_save_argv(&s, &v), CM_OK);
+    CHECK_INT(ex_argv_line(&v, 0, line, sizeof line), CM_OK);
+    CHECK(!strcmp(line, "save run/state/flow_000004.h5 --no-sync --accepted"));
+    CHECK_INT(ex_serve_split(line, w, 16, &n), CM_OK);
+    CHECK_INT(ex_flow_save_parse(n, w, &t), CM_OK);
+    CHECK(same_str(t.state, s.state) && t.no_sync == 1 && t.accepted == 1);
     char bad4[] = "save a.h5 b.h5";
     CHECK_INT(ex_serve_split(bad4, w, 16, &n), CM_OK);
     CHECK_INT(ex_flow_save_parse(n, w, &t), CM_ERR_INPUT);

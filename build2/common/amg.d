@@ -1,0 +1,3 @@
+build2/common/amg.o: common/amg.c common/amg.h common/status.h
+common/amg.h:
+common/status.h:

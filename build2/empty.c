@@ -1,0 +1,1 @@
+typedef int hbsim_empty_unit;

@@ -1,0 +1,4 @@
+build2/exchange/fields.o: exchange/fields.c exchange/fields.h \
+ common/status.h
+exchange/fields.h:
+common/status.h:

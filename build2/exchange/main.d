@@ -1,0 +1,3 @@
+build2/exchange/main.o: exchange/main.c exchange/tool.h common/version.h
+exchange/tool.h:
+common/version.h:

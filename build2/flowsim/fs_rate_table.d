@@ -1,0 +1,3 @@
+build2/flowsim/fs_rate_table.o: flowsim/fs_rate_table.c \
+ flowsim/fs_rate_table.h
+flowsim/fs_rate_table.h:

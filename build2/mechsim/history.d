@@ -1,0 +1,19 @@
+build2/mechsim/history.o: mechsim/history.c mechsim/history.h \
+ mechsim/model.h common/scene.h common/mesh.h common/scene.h \
+ mechsim/ms_internal.h common/fault.h mechsim/element.h mechsim/mat_ops.h \
+ mechsim/deposit.h common/fsutil.h common/fault.h \
+ mechsim/mat_mohr_coulomb.h common/status.h
+mechsim/history.h:
+mechsim/model.h:
+common/scene.h:
+common/mesh.h:
+common/scene.h:
+mechsim/ms_internal.h:
+common/fault.h:
+mechsim/element.h:
+mechsim/mat_ops.h:
+mechsim/deposit.h:
+common/fsutil.h:
+common/fault.h:
+mechsim/mat_mohr_coulomb.h:
+common/status.h:

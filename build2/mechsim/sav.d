@@ -1,0 +1,93 @@
+build2/mechsim/sav.o: mechsim/sav.c mechsim/sav.h mechsim/model.h \
+ common/scene.h common/mesh.h common/scene.h common/fsutil.h \
+ common/fault.h mechsim/ms_internal.h common/fault.h mechsim/element.h \
+ mechsim/mat_ops.h common/sparse.h common/status.h common/version.h \
+ exchange/h5image.h /usr/include/hdf5/serial/hdf5.h \
+ /usr/include/hdf5/serial/H5public.h /usr/include/hdf5/serial/H5pubconf.h \
+ /usr/include/hdf5/serial/H5version.h \
+ /usr/include/hdf5/serial/H5api_adpt.h \
+ /usr/include/hdf5/serial/H5Apublic.h \
+ /usr/include/hdf5/serial/H5Ipublic.h \
+ /usr/include/hdf5/serial/H5Opublic.h \
+ /usr/include/hdf5/serial/H5Lpublic.h \
+ /usr/include/hdf5/serial/H5Tpublic.h \
+ /usr/include/hdf5/serial/H5ACpublic.h \
+ /usr/include/hdf5/serial/H5Cpublic.h \
+ /usr/include/hdf5/serial/H5Dpublic.h \
+ /usr/include/hdf5/serial/H5Epublic.h \
+ /usr/include/hdf5/serial/H5Epubgen.h \
+ /usr/include/hdf5/serial/H5Fpublic.h \
+ /usr/include/hdf5/serial/H5FDpublic.h \
+ /usr/include/hdf5/serial/H5Gpublic.h \
+ /usr/include/hdf5/serial/H5MMpublic.h \
+ /usr/include/hdf5/serial/H5Ppublic.h \
+ /usr/include/hdf5/serial/H5Spublic.h \
+ /usr/include/hdf5/serial/H5Zpublic.h \
+ /usr/include/hdf5/serial/H5PLpublic.h \
+ /usr/include/hdf5/serial/H5Rpublic.h /usr/include/hdf5/serial/H5FDcore.h \
+ /usr/include/hdf5/serial/H5FDdirect.h \
+ /usr/include/hdf5/serial/H5FDfamily.h \
+ /usr/include/hdf5/serial/H5FDhdfs.h /usr/include/hdf5/serial/H5FDlog.h \
+ /usr/include/hdf5/serial/H5FDmirror.h /usr/include/hdf5/serial/H5FDmpi.h \
+ /usr/include/hdf5/serial/H5FDmpio.h /usr/include/hdf5/serial/H5FDmulti.h \
+ /usr/include/hdf5/serial/H5FDros3.h /usr/include/hdf5/serial/H5FDsec2.h \
+ /usr/include/hdf5/serial/H5FDsplitter.h \
+ /usr/include/hdf5/serial/H5FDstdio.h exchange/header.h exchange/schema.h \
+ exchange/fields.h mechsim/history.h mechsim/mat_mohr_coulomb.h
+mechsim/sav.h:
+mechsim/model.h:
+common/scene.h:
+common/mesh.h:
+common/scene.h:
+common/fsutil.h:
+common/fault.h:
+mechsim/ms_internal.h:
+common/fault.h:
+mechsim/element.h:
+mechsim/mat_ops.h:
+common/sparse.h:
+common/status.h:
+common/version.h:
+exchange/h5image.h:
+/usr/include/hdf5/serial/hdf5.h:
+/usr/include/hdf5/serial/H5public.h:
+/usr/include/hdf5/serial/H5pubconf.h:
+/usr/include/hdf5/serial/H5version.h:
+/usr/include/hdf5/serial/H5api_adpt.h:
+/usr/include/hdf5/serial/H5Apublic.h:
+/usr/include/hdf5/serial/H5Ipublic.h:
+/usr/include/hdf5/serial/H5Opublic.h:
+/usr/include/hdf5/serial/H5Lpublic.h:
+/usr/include/hdf5/serial/H5Tpublic.h:
+/usr/include/hdf5/serial/H5ACpublic.h:
+/usr/include/hdf5/serial/H5Cpublic.h:
+/usr/include/hdf5/serial/H5Dpublic.h:
+/usr/include/hdf5/serial/H5Epublic.h:
+/usr/include/hdf5/serial/H5Epubgen.h:
+/usr/include/hdf5/serial/H5Fpublic.h:
+/usr/include/hdf5/serial/H5FDpublic.h:
+/usr/include/hdf5/serial/H5Gpublic.h:
+/usr/include/hdf5/serial/H5MMpublic.h:
+/usr/include/hdf5/serial/H5Ppublic.h:
+/usr/include/hdf5/serial/H5Spublic.h:
+/usr/include/hdf5/serial/H5Zpublic.h:
+/usr/include/hdf5/serial/H5PLpublic.h:
+/usr/include/hdf5/serial/H5Rpublic.h:
+/usr/include/hdf5/serial/H5FDcore.h:
+/usr/include/hdf5/serial/H5FDdirect.h:
+/usr/include/hdf5/serial/H5FDfamily.h:
+/usr/include/hdf5/serial/H5FDhdfs.h:
+/usr/include/hdf5/serial/H5FDlog.h:
+/usr/include/hdf5/serial/H5FDmirror.h:
+/usr/include/hdf5/serial/H5FDmpi.h:
+/usr/include/hdf5/serial/H5FDmpio.h:
+/usr/include/hdf5/serial/H5FDmulti.h:
+/usr/include/hdf5/serial/H5FDros3.h:
+/usr/include/hdf5/serial/H5FDsec2.h:
+/usr/include/hdf5/serial/H5FDsplitter.h:
+/usr/include/hdf5/serial/H5FDstdio.h:
+exchange/header.h:
+exchange/schema.h:
+exchange/fields.h:
+mechsim/history.h:
+mechsim/mat_mohr_coulomb.h:

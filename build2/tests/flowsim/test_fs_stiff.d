@@ -1,0 +1,4 @@
+build2/tests/flowsim/test_fs_stiff.o: tests/flowsim/test_fs_stiff.c \
+ tests/testlib.h tests/flowsim/test_fs_util.h
+tests/testlib.h:
+tests/flowsim/test_fs_util.h:

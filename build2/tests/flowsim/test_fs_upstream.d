@@ -1,0 +1,14 @@
+build2/tests/flowsim/test_fs_upstream.o: tests/flowsim/test_fs_upstream.c \
+ tests/testlib.h flowsim/fs_sim.h flowsim/fs_model.h common/mesh.h \
+ common/scene.h common/scene.h common/sparse.h common/fault.h \
+ flowsim/prop_hydrate_clap.h flowsim/fs_state.h
+tests/testlib.h:
+flowsim/fs_sim.h:
+flowsim/fs_model.h:
+common/mesh.h:
+common/scene.h:
+common/scene.h:
+common/sparse.h:
+common/fault.h:
+flowsim/prop_hydrate_clap.h:
+flowsim/fs_state.h:
