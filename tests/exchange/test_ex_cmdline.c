@@ -139,21 +139,19 @@ TEST(ex_cmdline_mech_batch_save_reply)
     CHECK_INT(ex_mech_batch_parse(n, w, &b), CM_ERR_INPUT);
     CHECK_INT(ex_serve_split(bad3, w, 16, &n), CM_OK);
     CHECK_INT(ex_mech_batch_parse(n, w, &b), CM_ERR_INPUT);
-    /* flowsim serve's save line */
+    /* flowsim serve's save line, of the kept state and (--accepted) of the accepted one */
     ex_flow_save s = {"run/state/flow_000004.h5", 1, 0}, t;
-    CHECK_INT(ex_flow_save_argv(&s, &v), CM_OK);
-    CHECK_INT(ex_argv_line(&v, 0, line, sizeof line), CM_OK);
-    CHECK(!strcmp(line, "save run/state/flow_000004.h5 --no-sync"));
-    CHECK_INT(ex_serve_split(line, w, 16, &n), CM_OK);
-    CHECK_INT(ex_flow_save_parse(n, w, &t), CM_OK);
-    CHECK(same_str(t.state, s.state) && t.no_sync == 1 && t.accepted == 0);
-    s.accepted = 1; /* the worker's accepted state (session 11) */
-    CHECK_INT(ex_flow_save_argv(&s, &v), CM_OK);
-    CHECK_INT(ex_argv_line(&v, 0, line, sizeof line), CM_OK);
-    CHECK(!strcmp(line, "save run/state/flow_000004.h5 --no-sync --accepted"));
-    CHECK_INT(ex_serve_split(line, w, 16, &n), CM_OK);
-    CHECK_INT(ex_flow_save_parse(n, w, &t), CM_OK);
-    CHECK(same_str(t.state, s.state) && t.no_sync == 1 && t.accepted == 1);
+    static const char *const want[2] = {"save run/state/flow_000004.h5 --no-sync",
+                                        "save run/state/flow_000004.h5 --no-sync --accepted"};
+    for (int acc = 0; acc < 2; acc++) {
+        s.accepted = acc;
+        CHECK_INT(ex_flow_save_argv(&s, &v), CM_OK);
+        CHECK_INT(ex_argv_line(&v, 0, line, sizeof line), CM_OK);
+        CHECK(!strcmp(line, want[acc]));
+        CHECK_INT(ex_serve_split(line, w, 16, &n), CM_OK);
+        CHECK_INT(ex_flow_save_parse(n, w, &t), CM_OK);
+        CHECK(same_str(t.state, s.state) && t.no_sync == 1 && t.accepted == acc);
+    }
     char bad4[] = "save a.h5 b.h5";
     CHECK_INT(ex_serve_split(bad4, w, 16, &n), CM_OK);
     CHECK_INT(ex_flow_save_parse(n, w, &t), CM_ERR_INPUT);

@@ -1,2 +1,0 @@
-build2/common/hugepage.o: common/hugepage.c common/hugepage.h
-common/hugepage.h:

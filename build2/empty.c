@@ -1,1 +1,0 @@
-typedef int hbsim_empty_unit;

@@ -1,3 +1,0 @@
-build2/flowsim/prop_conductivity.o: flowsim/prop_conductivity.c \
- flowsim/prop_conductivity.h
-flowsim/prop_conductivity.h:
