@@ -500,8 +500,9 @@ int cp_protocol_mech(cp_protocol *pr, const cp_mech_call *mc, cp_progress *acc, 
                  mc->n, mc->k);
     /* state_files = checkpoints: the accepted model from the worker's memory (`restore -`,
      * after an `accept` of the model its last batch left when that ended the step just
-     * accepted); after the worker ended, the SAV when it is a checkpoint's. A checkpoint's
-     * save (no sav_in) accepts and writes the model of the worker's last batch. */
+     * accepted); after the worker ended, the SAV when it is a checkpoint's. A call without
+     * sav_in (a checkpoint's save, an output step's results) writes from the model of the
+     * worker's last batch and accepts nothing. */
     int live = pr->mem && holds(&pr->wm, pr->mech_live), accept = 0;
     if (pr->mem && !mc->sav_in && !live) return lost_state(pr, "the mechanics worker (mechsim serve)", "model", mc->n + 1);
     if (pr->mem && mc->sav_in && pr->mech_accept && live) {
@@ -576,7 +577,7 @@ int cp_protocol_mech(cp_protocol *pr, const cp_mech_call *mc, cp_progress *acc, 
 }
 
 /* accepted: the worker's accepted state (`save --accepted`), else the end state its last
- * call kept (which becomes the accepted one). */
+ * call kept (it stays kept: the next call's --accept takes it). */
 static int save_begin(cp_protocol *pr, long n, int k, long session, int accepted, cp_progress *acc)
 {
     char line[CP_PATHN + 32];
