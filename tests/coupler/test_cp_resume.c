@@ -173,6 +173,13 @@ static void resume_at_kill_points(const char *workers, const char *extra)
 
 TEST(cp_resume_identical_at_kill_points_spawn) { resume_at_kill_points("spawn", NULL); }
 TEST(cp_resume_identical_at_kill_points_persistent) { resume_at_kill_points("persistent", NULL); }
+/* state_files = checkpoints with a checkpoint every 2 steps (steps 0, 2 and the last, 3):
+ * kill points between checkpoints resume from the last one (history rows after it cut and
+ * computed again) and at a checkpoint from it, all to the same bytes */
+TEST(cp_resume_identical_at_kill_points_between_checkpoints)
+{
+    resume_at_kill_points("persistent", "checkpoint_steps = 2\ncheckpoint_interval_s = 1e9\n");
+}
 /* predictor = linear: steps 2 and 3 start from an extrapolation of the two steps before, so
  * a resumed run must find the step before's accepted mech_to_flow again (coupler/cp_run.c
  * predict_resume) */
@@ -181,27 +188,34 @@ TEST(cp_resume_identical_at_kill_points_predictor)
     resume_at_kill_points("persistent", "predictor = linear\n");
 }
 
-/* Progress of a stopped run: step, time and the history's rows agree with a prefix of the
- * clean run, no step was cut. */
-static void stopped_at_a_commit(const char *clean, const char *run, const char *what)
+/* history.csv of a stopped run: the header and `step` rows, those of the clean run. */
+static void stopped_prefix(const char *clean, const char *run, long step)
 {
-    char pj[8192], h[4096], hc[4096];
-    snprintf(pj, sizeof pj, "%s/progress.json", run);
+    char h[8192], hc[8192];
     snprintf(h, sizeof h, "%s/history.csv", run);
     snprintf(hc, sizeof hc, "%s/history.csv", clean);
-    long step = (long)t_json_num(pj, "step");
-    CHECK(t_json_num(pj, "counts.dt_cuts") == 0);
     char *a = slurp(h), *b = slurp(hc);
     CHECK(a && b);
     long rows = -1;
     for (const char *c = a; *c; c++) rows += *c == '\n';
-    CHECK_MSG(rows == step, "%s: history.csv has %ld rows, progress.json step %ld", what, rows, step);
-    int prefix = !strncmp(a, b, strlen(a));
+    CHECK_MSG(rows == step, "%s: history.csv has %ld rows, progress.json step %ld", run, rows, step);
+    CHECK_MSG(!strncmp(a, b, strlen(a)), "%s: history.csv is not a prefix of the clean run's", run);
     free(a);
     free(b);
-    CHECK_MSG(prefix, "%s: history.csv is not a prefix of the clean run's", what);
+}
+
+/* Progress of a stopped run: step, time and the history's rows agree with a prefix of the
+ * clean run, no step was cut. */
+static void stopped_at_a_commit(const char *clean, const char *run, const char *what)
+{
+    char pj[8192];
+    snprintf(pj, sizeof pj, "%s/progress.json", run);
+    long step = (long)t_json_num(pj, "step");
+    CHECK_MSG(t_json_num(pj, "counts.dt_cuts") == 0, "%s", what);
+    stopped_prefix(clean, run, step);
     CHECK(step < 3);
 }
+
 
 TEST(cp_child_write_failure_stops_keeps_state_resumes)
 {
@@ -249,14 +263,20 @@ TEST(cp_full_disk_stops_keeps_state_resumes)
     long base_k = atol(out);
     CHECK(base_k > 0 && base_k < used_k);
     CHECK_MSG(rc == 0 && t_run(out, sizeof out, "cp -r %s %s", r, clean) == 0, "%s", out);
-    umount(mnt);
     /* each stopped run is held to the uninterrupted run with its own workers: persistent
      * flowsim warm-starts a step's later iterations (flowsim/main.c), spawn does not, so
-     * the two agree within the coupling tolerance, not bit for bit */
+     * the two agree within the coupling tolerance, not bit for bit; and persistent workers
+     * write less (the state and SAV at checkpoints only): what it adds is its own */
     char cleanp[8192];
     snprintf(cleanp, sizeof cleanp, "%s/clean_persistent", d);
-    CHECK_MSG(t_run(out, sizeof out, "%s/coupler run %s --out %s --workers persistent --quiet", t_bin(), sc, cleanp) == 0,
-              "%s", out);
+    snprintf(r, sizeof r, "%s/clean_persistent", mnt);
+    CHECK_MSG(t_run(out, sizeof out, "rm -rf %s/clean && %s/coupler run %s --out %s --workers persistent --quiet", mnt,
+                    t_bin(), sc, r) == 0, "%s", out);
+    CHECK_MSG(t_run(out, sizeof out, "df -k --output=used %s | tail -1", mnt) == 0, "%s", out);
+    long used_kw[2] = {used_k, atol(out)};
+    CHECK(used_kw[1] > base_k);
+    CHECK_MSG(t_run(out, sizeof out, "cp -r %s %s", r, cleanp) == 0, "%s", out);
+    umount(mnt);
     const char *ref[2] = {clean, cleanp};
     /* then with room for 40 % and 75 % of what the steps add: the run must stop at some
      * write after its first commit */
@@ -265,11 +285,11 @@ TEST(cp_full_disk_stops_keeps_state_resumes)
     int stopped = 0;
     for (int i = 0; i < 2; i++) {
         char opt[64];
-        snprintf(opt, sizeof opt, "size=%ldk", base_k + (long)(frac[i] * (double)(used_k - base_k)));
+        snprintf(opt, sizeof opt, "size=%ldk", base_k + (long)(frac[i] * (double)(used_kw[i] - base_k)));
         CHECK(mount("tmpfs", mnt, "tmpfs", 0, opt) == 0);
         snprintf(r, sizeof r, "%s/r", mnt);
         rc = t_run(out, sizeof out, "%s/coupler run %s --out %s --workers %s --quiet", t_bin(), sc, r, wk[i]);
-        t_info("%s of %ld kB (%ld kB at the first commit), %s workers: exit %d: %.240s", opt, used_k, base_k, wk[i],
+        t_info("%s of %ld kB (%ld kB at the first commit), %s workers: exit %d: %.240s", opt, used_kw[i], base_k, wk[i],
                rc, out);
         CHECK_MSG(rc == 1, "%s: exit %d: %s", opt, rc, out);
         CHECK(strstr(out, "cannot") || strstr(out, "disk full") || strstr(out, "No space") || strstr(out, "I/O"));
@@ -293,19 +313,24 @@ static void damaged_copy(const char *src, const char *dst, const char *damage)
               "%s: %s", damage, out);
 }
 
+/* Every call the test hooks number in the run of folder clean (cp_proc.h): the launches and
+ * worker calls of both programs, the persistent workers' separate SAV and state saves. */
+static int calls_of(const char *clean)
+{
+    char sj[8192];
+    snprintf(sj, sizeof sj, "%s/summary.json", clean);
+    return (int)(t_json_num(sj, "counts.flow_calls") + t_json_num(sj, "counts.mech_calls") +
+                 t_json_num(sj, "worker_sav_saves") + t_json_num(sj, "worker_state_saves"));
+}
+
 /* The run of sc into k (persistent workers) killed after the last call of its last step
  * but the final results call, i.e. before that step commits, whatever the number of
- * coupling iterations a step takes: the calls counted from the clean run's summary (every
- * call the test hooks number: the launches and worker calls of both programs, the
- * persistent workers' separate SAV and state saves included, cp_proc.h). */
+ * coupling iterations a step takes: the calls counted from the clean run's summary. */
 static void killed_in_the_last_step(const char *sc, const char *clean, const char *k)
 {
-    char out[8192], sj[8192];
-    snprintf(sj, sizeof sj, "%s/summary.json", clean);
-    int calls = (int)(t_json_num(sj, "counts.flow_calls") + t_json_num(sj, "counts.mech_calls") +
-                      t_json_num(sj, "worker_sav_saves") + t_json_num(sj, "worker_state_saves"));
+    char out[8192];
     CHECK_INT(t_run(out, sizeof out, "HBSIM_CP_SELFKILL=%d %s/coupler run %s --out %s --workers persistent --quiet",
-                    calls - 1, t_bin(), sc, k), 128 + 9);
+                    calls_of(clean) - 1, t_bin(), sc, k), 128 + 9);
 }
 
 TEST(cp_resume_refuses_damaged_run_or_recovers_exactly)
@@ -315,7 +340,10 @@ TEST(cp_resume_refuses_damaged_run_or_recovers_exactly)
     /* 14 more monitors (16 in all): history.csv longer than 8 KB by step 2, so that its
      * committed bytes are read back whole (a row buffer once cut them at 8 KB) */
     char mons[4096];
-    size_t lm = 0;
+    /* ([coupling] first:) every step a checkpoint: with persistent workers a commit
+     * (progress.json naming a step's state and SAV) is a checkpoint's (state_files =
+     * checkpoints, coupler/cp_protocol.h) */
+    size_t lm = (size_t)snprintf(mons, sizeof mons, "checkpoint_interval_s = 0\n");
     for (int i = 0; i < 14; i++)
         lm += (size_t)snprintf(mons + lm, sizeof mons - lm, "[monitor MONITOR_WITH_A_LONG_LABEL_%02d]\ncell = %d\n", i, i % 4);
     const char *sc = tiny_scene(d, "tiny", mons);
@@ -362,6 +390,32 @@ TEST(cp_resume_refuses_damaged_run_or_recovers_exactly)
     same_history(clean, k, "undamaged");
 }
 
+/* killed_in_the_last_step, then progress.json and checkpoint.json hold these steps. */
+static void killed_with_records(const char *sc, const char *clean, const char *k, long progress, long checkpoint)
+{
+    char pj[8192], ck[8192];
+    killed_in_the_last_step(sc, clean, k);
+    snprintf(pj, sizeof pj, "%s/progress.json", k);
+    snprintf(ck, sizeof ck, "%s/checkpoint.json", k);
+    CHECK_INT((long)t_json_num(pj, "step"), progress);
+    CHECK_INT((long)t_json_num(ck, "step"), checkpoint);
+}
+
+/* The 4-step column (t_end_s = 1000: 123.46, 185.19, 277.78, 413.57 s) with a checkpoint
+ * every 2 steps and no wall-time cadence (checkpoints at steps 0, 2 and 4), plus extra
+ * [coupling] lines; its uninterrupted run with persistent workers into clean (n bytes). */
+static const char *four_steps(const char *d, const char *tag, const char *extra, char *clean, size_t n)
+{
+    char out[8192], ex[1024];
+    snprintf(ex, sizeof ex, "checkpoint_steps = 2\ncheckpoint_interval_s = 1e9\n%s", extra ? extra : "");
+    const char *sc = tiny_scene(d, tag, ex);
+    CHECK_INT(t_run(out, sizeof out, "sed -i 's/^t_end_s = 400$/t_end_s = 1000/' %s", sc), 0);
+    snprintf(clean, n, "%s/clean", d);
+    CHECK_MSG(t_run(out, sizeof out, "%s/coupler run %s --out %s --workers persistent --quiet", t_bin(), sc, clean) == 0,
+              "%s", out);
+    return sc;
+}
+
 /* Durable checkpoints ([coupling] checkpoint_steps = 2, no wall-time cadence): the tiny
  * column to t_end = 1000 s is 4 steps (123.46, 185.19, 277.78, 413.57 s), checkpoints at
  * steps 0, 2 and 4 (the last step always). Killed in step 4, the run has committed step 3
@@ -374,21 +428,16 @@ TEST(cp_power_loss_resumes_from_the_last_durable_checkpoint)
 {
     const char *d = t_tmpdir();
     char out[8192], clean[4096], k[4096], r[8192], sj[8192], ck[8192];
-    const char *sc = tiny_scene(d, "ckpt", "checkpoint_steps = 2\ncheckpoint_interval_s = 1e9\n");
-    CHECK_INT(t_run(out, sizeof out, "sed -i 's/^t_end_s = 400$/t_end_s = 1000/' %s", sc), 0);
-    snprintf(clean, sizeof clean, "%s/clean", d);
-    CHECK_MSG(t_run(out, sizeof out, "%s/coupler run %s --out %s --workers persistent --quiet", t_bin(), sc, clean) == 0,
-              "%s", out);
+    /* state_files = every_step: persistent workers that write every step's state and SAV
+     * (as spawn and MPI workers always do), so that a step between checkpoints commits */
+    const char *sc = four_steps(d, "ckpt", "state_files = every_step\n", clean, sizeof clean);
     snprintf(sj, sizeof sj, "%s/summary.json", clean);
     CHECK(t_json_num(sj, "counts.steps") == 4);
     snprintf(ck, sizeof ck, "%s/checkpoint.json", clean);
     CHECK(t_json_num(ck, "step") == 4); /* the last step is a checkpoint */
     snprintf(k, sizeof k, "%s/killed", d);
-    killed_in_the_last_step(sc, clean, k);
-    snprintf(sj, sizeof sj, "%s/progress.json", k);
+    killed_with_records(sc, clean, k, 3, 2);
     snprintf(ck, sizeof ck, "%s/checkpoint.json", k);
-    CHECK(t_json_num(sj, "step") == 3);
-    CHECK(t_json_num(ck, "step") == 2);
     CHECK_MSG(!strcmp(t_json_str(ck, "flow_state"), "state/flow_000002.h5"), "%s", t_json_str(ck, "flow_state"));
     CHECK_INT(t_run(out, sizeof out, "cd %s && test -f state/flow_000002.h5 && test -f mech/mech_000002.sav", k), 0);
     snprintf(r, sizeof r, "%s/lost", d);
@@ -402,6 +451,104 @@ TEST(cp_power_loss_resumes_from_the_last_durable_checkpoint)
     /* and the killed run itself resumes from its last commit, to the same history */
     CHECK_MSG(t_run(out, sizeof out, "%s/coupler resume %s --quiet", t_bin(), k) == 0, "%s", out);
     same_history(clean, k, "resumed from the last commit");
+}
+
+/* state_files = checkpoints (the default; coupler/cp_protocol.h): the persistent workers
+ * keep each accepted step's state in memory, and only the checkpoints (steps 0, 2 and 4 of
+ * the 4-step column, as above) write it. Killed in step 4, the run's progress.json is the
+ * checkpoint of step 2 (checkpoint.json, the same file), no state or SAV of step 3 was
+ * ever written, while step 3's exchange files and its history row are on disk; the resume
+ * cuts that row and computes step 3 again, to the uninterrupted run's history. */
+TEST(cp_kill_between_checkpoints_resumes_from_the_last_one)
+{
+    const char *d = t_tmpdir();
+    char out[8192], clean[4096], k[4096], sj[8192];
+    const char *sc = four_steps(d, "mem", NULL, clean, sizeof clean);
+    snprintf(sj, sizeof sj, "%s/summary.json", clean);
+    CHECK(t_json_num(sj, "counts.steps") == 4);
+    /* two checkpoints wrote a state and a SAV (steps 2 and 4), not four steps */
+    CHECK_INT((int)t_json_num(sj, "worker_state_saves"), 2);
+    CHECK_INT((int)t_json_num(sj, "worker_sav_saves"), 2);
+    snprintf(k, sizeof k, "%s/killed", d);
+    killed_with_records(sc, clean, k, 2, 2);
+    CHECK_INT(t_run(out, sizeof out, "cd %s && test -f state/flow_000002.h5 && test -f mech/mech_000002.sav && "
+                    "test ! -e state/flow_000003.h5 && test ! -e mech/mech_000003.sav && "
+                    "ls exchange/step_000003/iter_*/flow_to_mech.h5 exchange/step_000003/iter_*/mech_to_flow.h5 && "
+                    "test $(wc -l < history.csv) = 4", k), 0);
+    CHECK_MSG(t_run(out, sizeof out, "%s/exchange check -q %s", t_bin(), k) == 0, "%s", out);
+    CHECK_MSG(t_run(out, sizeof out, "%s/coupler resume %s --quiet", t_bin(), k) == 0, "%s", out);
+    same_history(clean, k, "resumed from the checkpoint of step 2");
+}
+
+/* A worker killed (HBSIM_CP_KILL: SIGKILL right after a call was sent) takes the accepted
+ * state it held in memory with it: the coupler goes back to the last checkpoint, as
+ * `coupler resume` does from the folder, with new workers, saying so, and the run ends as
+ * the uninterrupted one (history.csv byte-identical); a kill in a step that starts from a
+ * checkpoint (its files on disk) is retried in place. Kill points over the whole run, the
+ * 4-step column with checkpoints at steps 0, 2 and 4. */
+TEST(cp_killed_worker_goes_back_to_the_last_checkpoint)
+{
+    const char *d = t_tmpdir();
+    char out[16384], clean[4096], r[4096], sj[8192];
+    const char *sc = four_steps(d, "wk", NULL, clean, sizeof clean);
+    int calls = calls_of(clean), back = 0, in_place = 0;
+    for (int call = 3; call <= calls; call += 2) {
+        snprintf(r, sizeof r, "%s/k%02d", d, call);
+        int rc = t_run(out, sizeof out, "HBSIM_CP_KILL=%d %s/coupler run %s --out %s --workers persistent 2>&1", call,
+                       t_bin(), sc, r);
+        CHECK_MSG(rc == 0, "kill at call %d of %d: exit %d: %.2000s", call, calls, rc, out);
+        same_history(clean, r, "a worker killed");
+        snprintf(sj, sizeof sj, "%s/summary.json", r);
+        long sessions = (long)t_json_num(sj, "counts.sessions");
+        CHECK(sessions == 1 || sessions == 2);
+        if (sessions == 2) {
+            back++;
+            CHECK_HAS(out, "back to the last checkpoint");
+            CHECK_HAS(out, "which was in its memory only");
+            CHECK(strstr(out, "flow worker") || strstr(out, "mechanics worker"));
+        } else in_place++;
+    }
+    t_info("%d kill points of %d calls: %d went back to the last checkpoint, %d retried in place", back + in_place, calls,
+           back, in_place);
+    CHECK(back >= 2);
+    CHECK(in_place >= 1);
+}
+
+/* A session that fails with its workers alive ends with a checkpoint of its last accepted
+ * step (state_files = checkpoints: written from the workers' memory, coupler/cp_run.c
+ * checkpoint_at_failure), so the steps since the last checkpoint are kept. The failure: a
+ * worker's N-th rename fails (HBSIM_CP_FAULT=0:rename:N, call 0 the workers' start: every
+ * worker runs with HBSIM_FAULT=rename:N), for a few N, so that one lands in the saves of
+ * the step-4 checkpoint after step 3 (no checkpoint) was accepted. Each stopped run holds a
+ * prefix of the uninterrupted history as far as progress.json says, and its resume ends
+ * byte-identical to it. */
+TEST(cp_failed_session_ends_with_a_checkpoint)
+{
+    const char *d = t_tmpdir();
+    char out[16384], clean[4096], r[4096], pj[8192];
+    const char *sc = four_steps(d, "fail", NULL, clean, sizeof clean);
+    int kept = 0, failed = 0;
+    for (int nth = 2; nth <= 6; nth++) {
+        snprintf(r, sizeof r, "%s/f%d", d, nth);
+        int rc = t_run(out, sizeof out, "HBSIM_CP_FAULT=0:rename:%d %s/coupler run %s --out %s --workers persistent 2>&1",
+                       nth, t_bin(), sc, r);
+        if (rc == 0) { same_history(clean, r, "no fault hit"); continue; }
+        CHECK_MSG(rc == 1, "rename %d: exit %d: %.2000s", nth, rc, out);
+        CHECK_HAS(out, "injected fault");
+        failed++;
+        snprintf(pj, sizeof pj, "%s/progress.json", r);
+        long step = (long)t_json_num(pj, "step");
+        if (strstr(out, "the session ends with a checkpoint of step 3")) {
+            kept++;
+            CHECK_INT(step, 3); /* not the checkpoint of step 2 */
+            CHECK_INT(t_run(out, sizeof out, "cd %s && test -f state/flow_000003.h5 && test -f mech/mech_000003.sav", r), 0);
+        }
+        stopped_prefix(clean, r, step);
+        CHECK_MSG(t_run(out, sizeof out, "%s/coupler resume %s --quiet", t_bin(), r) == 0, "rename %d: %s", nth, out);
+        same_history(clean, r, "resumed after the fault");
+    }
+    t_info("%d runs stopped by the fault, %d ended with a checkpoint of step 3", failed, kept);
+    CHECK(kept >= 1);
 }
 
 /* bin_dir with a flowsim that passes `check` and fails every `step`/`serve` with exit 2 */
