@@ -53,8 +53,7 @@ typedef struct {
     int assembled;
     int pc_valid;           /* linear model: the PC was set up on A as it stands */
     int eta_fixed;          /* the Krylov tolerance is the caller's (--rtol, -ksp_rtol), not the Newton rule */
-    Vec g, t;               /* the first correction of the last call (the next call's guess) and a work vector */
-    int g_ok;               /* g holds one */
+    Vec g, t;               /* the first correction of the last call (the next call's guess; NULL: none) and a work vector */
     int guess_now;          /* the next Krylov solve starts from du (set to the scaled guess) */
 } mwork;
 
@@ -63,10 +62,9 @@ typedef struct {
 struct ms_mpi_keep {
     int valid, nd, z0, z1, linear, want_P, pc_its0, pc_valid, p_rebuild;
     Mat A, P;
-    Vec R, du, g;           /* g: the last call's first correction (the next call's guess) */
+    Vec R, du, g;           /* g: the last call's first correction (the next call's guess; NULL: none) */
     KSP ksp;
     MatNullSpace nsp;
-    int g_ok;
     double *mod;            /* K, G, cohesion of the owned zones the matrices were assembled at */
     unsigned char *fixed;   /* nd */
 };
@@ -600,6 +598,14 @@ static void set_prescribed(const mwork *w, double *u, double lam)
         if (w->fixed[d]) u[d] = w->u0[d] + lam * (w->target[d] - w->u0[d]);
 }
 
+/* The Krylov solve's relative tolerance (no absolute floor; PETSc's divergence test; at most
+ * 5000 iterations). */
+static int ksp_rtol(KSP ksp, double rtol)
+{
+    PTRY(KSPSetTolerances(ksp, rtol, 1e-300, PETSC_DEFAULT, 5000));
+    return CM_OK;
+}
+
 /* The KSP of the solve: CG for a symmetric tangent, else right-preconditioned GMRES; GAMG;
  * the options database last. */
 static int create_ksp(const ms_model *m, const ms_mpi_part *p, const ms_mpi_opts *o, mwork *w, ms_mpi_stats *st)
@@ -618,7 +624,7 @@ static int create_ksp(const ms_model *m, const ms_mpi_part *p, const ms_mpi_opts
         PTRY(KSPGMRESSetRestart(w->ksp, 100));
     }
     PTRY(KSPSetNormType(w->ksp, KSP_NORM_UNPRECONDITIONED));
-    PTRY(KSPSetTolerances(w->ksp, o && o->rtol > 0 ? o->rtol : 1e-10, 1e-300, PETSC_DEFAULT, 5000));
+    CM_TRY(ksp_rtol(w->ksp, o && o->rtol > 0 ? o->rtol : 1e-10));
     PetscBool user_rtol = PETSC_FALSE;
     PTRY(PetscOptionsHasName(NULL, NULL, "-ksp_rtol", &user_rtol));
     w->eta_fixed = (o && o->rtol > 0) || user_rtol == PETSC_TRUE;
@@ -746,9 +752,7 @@ static int newton_eta(mwork *w, double ratio, double target)
 {
     if (w->eta_fixed) return CM_OK;
     double eta = ratio > 0 ? MS_MPI_ETA_MARGIN * target / ratio : 1e-4;
-    eta = fmin(1e-4, fmax(1e-10, eta));
-    PTRY(KSPSetTolerances(w->ksp, eta, 1e-300, PETSC_DEFAULT, 5000));
-    return CM_OK;
+    return ksp_rtol(w->ksp, fmin(1e-4, fmax(1e-10, eta)));
 }
 
 /* The last call's first correction g as the start of this call's first Krylov solve (a coupled
@@ -758,7 +762,7 @@ static int newton_eta(mwork *w, double ratio, double target)
  * iterations saved are those of the guess's accuracy. */
 static int guess_set(const ms_mpi_part *p, mwork *w)
 {
-    if (!w->g_ok) return CM_OK;
+    if (!w->g) return CM_OK;
     if (!w->t) PTRY(VecDuplicate(w->R, &w->t));
     PTRY(MatMult(w->A, w->g, w->t));
     PetscScalar tr, tt;
@@ -778,7 +782,6 @@ static int guess_keep(mwork *w)
 {
     if (!w->g) PTRY(VecDuplicate(w->du, &w->g));
     PTRY(VecCopy(w->du, w->g));
-    w->g_ok = 1;
     return CM_OK;
 }
 
@@ -849,7 +852,7 @@ int ms_mpi_solve(ms_model *m, const ms_mpi_part *p, const ms_mpi_opts *o, double
             same[1] = q[0] == m->K[z] && q[1] == m->G[z] && q[2] == m->coh[z];
         }
         MPI_Allreduce(MPI_IN_PLACE, same, 2, MPI_INT, MPI_MIN, p->comm);
-        if (same[0] && k->g_ok) { w.g = k->g; k->g = NULL; w.g_ok = 1; }
+        if (same[0]) { w.g = k->g; k->g = NULL; }
         /* A non-linear model's operator is its tangent, assembled anew every Newton iteration;
          * the elastic P of an earlier call's moduli (a coupled call changes them by the hydrate
          * saturations, most zones by little or not at all) still preconditions it, so it is
@@ -1052,7 +1055,7 @@ int ms_mpi_solve(ms_model *m, const ms_mpi_part *p, const ms_mpi_opts *o, double
             memcpy(k->fixed, w.fixed, (size_t)w.nd);
             k->A = w.A; k->P = w.P; k->R = w.R; k->du = w.du; k->ksp = w.ksp; k->nsp = w.nsp;
             w.A = w.P = NULL; w.R = w.du = NULL; w.ksp = NULL; w.nsp = NULL;
-            k->g = w.g; k->g_ok = w.g_ok; w.g = NULL;
+            k->g = w.g; w.g = NULL;
             k->nd = w.nd; k->z0 = p->z0; k->z1 = p->z1; k->linear = w.linear; k->want_P = w.want_P;
             k->pc_its0 = w.pc_its0; k->pc_valid = w.pc_valid; k->p_rebuild = w.p_stale && w.p_rebuild;
             k->valid = 1;
