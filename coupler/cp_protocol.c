@@ -509,15 +509,15 @@ int cp_protocol_mech(cp_protocol *pr, const cp_mech_call *mc, cp_progress *acc, 
         accept = 1;
         l += cp_sfmt(text + l, sizeof text - (size_t)l, "accept ; the model the last batch left: the accepted step's\n");
     }
-    if (pr->mem && mc->sav_in && (accept || holds(&pr->wm, pr->mech_mem)))
-        l += cp_sfmt(text + l, sizeof text - (size_t)l, "restore -\n");
-    else if (pr->mem && mc->sav_in && !mc->sav_on_disk)
-        return lost_state(pr, "the mechanics worker (mechsim serve)", "model", mc->n);
-    else if (pr->mem && mc->sav_in) {
+    if (!mc->sav_in)
+        l += cp_sfmt(text + l, sizeof text - (size_t)l, "; the model of the accepted iteration, kept by mechsim serve\n");
+    else if (!pr->mem) l += cp_sfmt(text + l, sizeof text - (size_t)l, "restore %s\n", mc->sav_in);
+    else if (accept || holds(&pr->wm, pr->mech_mem)) l += cp_sfmt(text + l, sizeof text - (size_t)l, "restore -\n");
+    else if (!mc->sav_on_disk) return lost_state(pr, "the mechanics worker (mechsim serve)", "model", mc->n);
+    else {
         l += cp_sfmt(text + l, sizeof text - (size_t)l, "restore %s\naccept\n", mc->sav_in);
         accept = 1;
-    } else if (mc->sav_in) l += cp_sfmt(text + l, sizeof text - (size_t)l, "restore %s\n", mc->sav_in);
-    else l += cp_sfmt(text + l, sizeof text - (size_t)l, "; the model of the accepted iteration, kept by mechsim serve\n");
+    }
     /* `-`: the block passed in memory (exchange/xblock.h; mechsim serve's frames) */
     const char *f2m = mc->f2m_blk ? "-" : mc->f2m, *m2f = mc->m2f_out ? "-" : mc->m2f;
     if (f2m) l += cp_sfmt(text + l, sizeof text - (size_t)l, "import %s\nsolve%s\n", f2m, ratio);
