@@ -19,7 +19,13 @@ int cm_mkdir_p(const char *path)
     char buf[4096];
     if (snprintf(buf, sizeof buf, "%s", path) >= (int)sizeof buf)
         CM_FAIL(CM_ERR_INPUT, "path too long: %s", path);
-    for (char *p = buf + 1; *p; p++) {
+    /* the leaf first: its parent mostly exists (a run's step folders), one call instead of
+     * one a component and a stat */
+    if (mkdir(buf, 0777) == 0) return CM_OK;
+    if (errno != ENOENT && errno != EEXIST)
+        CM_FAIL(CM_ERR_IO, "cannot create folder %s: %s", buf, strerror(errno));
+    const int parents = errno == ENOENT; /* else it exists: is it a folder? (below) */
+    for (char *p = buf + 1; parents && *p; p++) {
         if (*p != '/') continue;
         *p = '\0';
         if (mkdir(buf, 0777) != 0 && errno != EEXIST)

@@ -177,7 +177,11 @@ int cp_worker_init_mpi_arg(cp_worker *w, const char *mpiexec, int ranks, const c
 static void log_line(cp_worker *w, const char *fmt, const char *a, long b)
 {
     if (w->logfd < 0) w->logfd = open(w->log, O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-    if (w->logfd >= 0) (void)dprintf(w->logfd, fmt, b, a);
+    if (w->logfd < 0) return;
+    /* formatted here and written once (dprintf adds an fstat and an lseek a call) */
+    char buf[4096 + 64];
+    int n = snprintf(buf, sizeof buf, fmt, b, a);
+    if (n > 0) (void)!write(w->logfd, buf, (size_t)n < sizeof buf ? (size_t)n : sizeof buf - 1);
 }
 
 /* Kill (unless it already ended), reap; the wait status. */

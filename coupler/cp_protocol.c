@@ -11,6 +11,8 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
+#include <pthread.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -53,37 +55,122 @@ struct cp_protocol {
      * the channel or as files), for cp_protocol_summary(): the accepted step's row is made
      * from them without reading and parsing the files again */
     ex_summary *sum_doc[2];
-    /* cp_protocol_overlap_set: the job the next worker call runs, and the last job's status */
+    /* cp_protocol_overlap_set: the job thread (made at the first job, ov_thr_up), the job
+     * handed to it (ov_fn; ov_busy until it has run), its wall time and status (read after
+     * it is done, under ov_mu), and the first failed job's status since the last flush */
+    pthread_t ov_thr;
+    pthread_mutex_t ov_mu;
+    pthread_cond_t ov_cv;
+    int ov_thr_up, ov_quit, ov_busy;
+    int ov_set; /* the loop's thread: a job was handed over and not yet awaited */
     int (*ov_fn)(void *ctx);
     void *ov_ctx;
+    double ov_wall;
+    int ov_job_rc;
+    char ov_job_msg[2048];
     int ov_rc;
     char ov_msg[2048];
 };
 
-void cp_protocol_overlap_set(cp_protocol *pr, int (*fn)(void *ctx), void *ctx)
+/* The job thread: waits for a job, runs it (its wall time, and its message copied out of
+ * this thread's status: common/status.h keeps one a thread), says it is done; until quit. */
+static void *overlap_thread(void *vp)
 {
-    pr->ov_fn = fn;
-    pr->ov_ctx = ctx;
+    cp_protocol *pr = vp;
+    pthread_mutex_lock(&pr->ov_mu);
+    for (;;) {
+        while (!pr->ov_quit && !pr->ov_fn) pthread_cond_wait(&pr->ov_cv, &pr->ov_mu);
+        if (!pr->ov_fn) break; /* quit, nothing left */
+        int (*fn)(void *) = pr->ov_fn;
+        void *ctx = pr->ov_ctx;
+        pthread_mutex_unlock(&pr->ov_mu);
+        double t0 = cm_wall_s();
+        cm_error_clear();
+        int rc = fn(ctx);
+        double w = cm_wall_s() - t0;
+        pthread_mutex_lock(&pr->ov_mu);
+        pr->ov_job_rc = rc;
+        cp_sfmt(pr->ov_job_msg, sizeof pr->ov_job_msg, "%s", rc ? cm_error_msg() : "");
+        pr->ov_wall = w;
+        pr->ov_fn = NULL;
+        pr->ov_busy = 0;
+        pthread_cond_broadcast(&pr->ov_cv);
+    }
+    pthread_mutex_unlock(&pr->ov_mu);
+    return NULL;
 }
 
-/* The pending job run now; its wall time (0: none pending). */
-static double overlap_run(cp_protocol *pr)
+/* The first failure is the one the flush reports. */
+static void overlap_keep(cp_protocol *pr, int rc, const char *msg)
 {
-    if (!pr->ov_fn) return 0.0;
-    int (*fn)(void *) = pr->ov_fn;
-    pr->ov_fn = NULL;
-    double t0 = cm_wall_s();
-    int rc = fn(pr->ov_ctx);
-    if (rc && !pr->ov_rc) { /* the first failure is the one reported */
+    if (rc && !pr->ov_rc) {
         pr->ov_rc = rc;
-        cp_sfmt(pr->ov_msg, sizeof pr->ov_msg, "%s", cm_error_msg());
+        cp_sfmt(pr->ov_msg, sizeof pr->ov_msg, "%s", msg);
     }
-    return cm_wall_s() - t0;
+}
+
+/* The job handed to the thread awaited, whether it is still running or done (its wall time
+ * as io or w_overlap in acc: see the header); a no-op when none was handed over. */
+static void overlap_join(cp_protocol *pr, cp_progress *acc)
+{
+    if (!pr->ov_set) return;
+    pr->ov_set = 0;
+    pthread_mutex_lock(&pr->ov_mu);
+    double t0 = cm_wall_s();
+    while (pr->ov_busy) pthread_cond_wait(&pr->ov_cv, &pr->ov_mu);
+    double waited = cm_wall_s() - t0;
+    int rc = pr->ov_job_rc;
+    char msg[sizeof pr->ov_job_msg];
+    cp_sfmt(msg, sizeof msg, "%s", pr->ov_job_msg);
+    double w = pr->ov_wall;
+    pthread_mutex_unlock(&pr->ov_mu);
+    acc->w_io += waited;
+    acc->w_overlap += fmax(w - waited, 0.0);
+    overlap_keep(pr, rc, msg);
+}
+
+/* The thread made (signals blocked in it: the loop's thread takes them as before); 0 when
+ * it cannot be. */
+static int overlap_start(cp_protocol *pr)
+{
+    if (pr->ov_thr_up) return 1;
+    if (pthread_mutex_init(&pr->ov_mu, NULL)) return 0;
+    if (pthread_cond_init(&pr->ov_cv, NULL)) { pthread_mutex_destroy(&pr->ov_mu); return 0; }
+    sigset_t all, old;
+    sigfillset(&all);
+    int ok = pthread_sigmask(SIG_BLOCK, &all, &old) == 0;
+    if (ok) {
+        ok = pthread_create(&pr->ov_thr, NULL, overlap_thread, pr) == 0;
+        pthread_sigmask(SIG_SETMASK, &old, NULL);
+    }
+    if (!ok) { pthread_cond_destroy(&pr->ov_cv); pthread_mutex_destroy(&pr->ov_mu); return 0; }
+    pr->ov_thr_up = 1;
+    return 1;
+}
+
+void cp_protocol_overlap_set(cp_protocol *pr, int (*fn)(void *ctx), void *ctx, cp_progress *acc)
+{
+    overlap_join(pr, acc); /* one job at a time */
+    if (overlap_start(pr)) {
+        pthread_mutex_lock(&pr->ov_mu);
+        pr->ov_fn = fn;
+        pr->ov_ctx = ctx;
+        pr->ov_busy = 1;
+        pr->ov_set = 1;
+        pthread_cond_broadcast(&pr->ov_cv);
+        pthread_mutex_unlock(&pr->ov_mu);
+        return;
+    }
+    /* no thread to be had: the job now, waited on */
+    double t0 = cm_wall_s();
+    int rc = fn(ctx);
+    acc->w_io += cm_wall_s() - t0;
+    overlap_keep(pr, rc, rc ? cm_error_msg() : "");
 }
 
 int cp_protocol_overlap_flush(cp_protocol *pr, cp_progress *acc)
 {
-    while (pr->ov_fn) acc->w_io += overlap_run(pr); /* a job may set its next part (cp_protocol_overlap_set) */
+    overlap_join(pr, acc);
     int rc = pr->ov_rc;
     pr->ov_rc = CM_OK;
     if (rc) return cm_error_set_at(__FILE__, __LINE__, rc, "%s", pr->ov_msg);
@@ -126,6 +213,15 @@ int cp_protocol_create(const cp_config *c, const char *run, const char *scene, c
 void cp_protocol_free(cp_protocol *pr)
 {
     if (!pr) return;
+    if (pr->ov_thr_up) { /* a job never outlives its protocol: the thread ends after it */
+        pthread_mutex_lock(&pr->ov_mu);
+        pr->ov_quit = 1;
+        pthread_cond_broadcast(&pr->ov_cv);
+        pthread_mutex_unlock(&pr->ov_mu);
+        pthread_join(pr->ov_thr, NULL);
+        pthread_cond_destroy(&pr->ov_cv);
+        pthread_mutex_destroy(&pr->ov_mu);
+    }
     if (pr->workers_up) { cp_worker_free(&pr->wf); cp_worker_free(&pr->wm); }
     free(pr->sum_text[0]);
     free(pr->sum_text[1]);
@@ -286,12 +382,8 @@ static int launch(cp_protocol *pr, const ex_argv *v, const char *log, const char
         CM_TRY(ex_xblock_encode(fin, &fb, &fl));
         acc->w_other += cm_wall_s() - t0;
     }
-    double t_ov = 0; /* the loop's file work done while the worker computes (cp_protocol_overlap_set) */
-    while (!wk && pr->ov_fn) acc->w_io += overlap_run(pr); /* a process per call: before it, waited on */
     int rc = wk ? cp_worker_send_frame(wk, line, fb, fl) : cp_proc_run(v->argv, log, limit, &pr->calls, &res);
     free(fb);
-    if (wk) t_ov = overlap_run(pr);
-    acc->w_io += t_ov; /* until the worker's own wall time says how much of it was hidden */
     if (!rc && wk) rc = cp_worker_finish(wk, limit, reply, sizeof reply, &res);
     if (rc) return rc;
     if (wk) log = wk->log;
@@ -365,12 +457,8 @@ static int launch(cp_protocol *pr, const ex_argv *v, const char *log, const char
         ex_summary_free(pr->sum_doc[keep]);
         pr->sum_doc[keep] = sm;
     } else ex_summary_free(sm);
-    /* the round trip: the worker's wall time, or the loop's overlapped file work when that
-     * was longer (the excess is io, above), then the channel */
-    double hidden = fmin(t_ov, w);
-    acc->w_io -= hidden;
-    acc->w_overlap += hidden;
-    acc->w_spawn += fmax(res.wall_s - fmax(w, t_ov), 0.0);
+    /* the round trip: the worker's wall time, then the channel */
+    acc->w_spawn += fmax(res.wall_s - w, 0.0);
     if (fout) {
         double t0 = cm_wall_s();
         size_t n = 0;
@@ -412,7 +500,7 @@ int cp_protocol_flow(cp_protocol *pr, const cp_flow_call *fc, cp_progress *acc)
     char log[CP_PATHN], js[CP_PATHN];
     cp_sfmt(log, sizeof log, "%s/a%d_i%02d_flow.log", fc->logdir, fc->attempt, fc->k);
     cp_sfmt(js, sizeof js, "%s/a%d_i%02d_flow.json", fc->logdir, fc->attempt, fc->k);
-    unlink(js);
+    if (!sock_summary(pr)) unlink(js); /* a file summary: none left from an earlier attempt */
     ex_flow_step a;
     ex_flow_step_init(&a);
     a.scene = pr->scene;
@@ -535,7 +623,7 @@ int cp_protocol_mech(cp_protocol *pr, const cp_mech_call *mc, cp_progress *acc, 
     acc->w_io += cm_wall_s() - t0;
     cp_sfmt(log, sizeof log, "%s/a%d_i%02d_%s.log", mc->logdir, mc->attempt, mc->k, what);
     cp_sfmt(js, sizeof js, "%s/a%d_i%02d_%s.json", mc->logdir, mc->attempt, mc->k, what);
-    unlink(js);
+    if (!sock_summary(pr)) unlink(js); /* see cp_protocol_flow */
     ex_mech_batch b;
     ex_mech_batch_init(&b);
     b.file = ini;
@@ -645,15 +733,31 @@ const ex_summary *cp_protocol_summary(const cp_protocol *pr, int which)
     return pr && (which == 0 || which == 1) ? pr->sum_doc[which] : NULL;
 }
 
-int cp_protocol_keep_summaries(cp_protocol *pr, const char *flow_json, const char *mech_json)
+void cp_protocol_take_summaries(cp_protocol *pr, cp_kept_summaries *out)
+{
+    for (int i = 0; i < 2; i++) {
+        out->text[i] = pr->sum_text[i];
+        out->len[i] = pr->sum_len[i];
+        pr->sum_text[i] = NULL;
+    }
+}
+
+int cp_kept_summaries_write(cp_kept_summaries *k, const char *flow_json, const char *mech_json)
 {
     const char *to[2] = {flow_json, mech_json};
     const cm_io cand = {0, NULL}; /* logs: atomic, not durable */
+    int rc = CM_OK;
     for (int i = 0; i < 2; i++) {
-        if (!pr->sum_text[i] || !to[i] || !to[i][0]) continue;
-        CM_TRY(cm_write_file_atomic(to[i], pr->sum_text[i], pr->sum_len[i], &cand));
-        free(pr->sum_text[i]);
-        pr->sum_text[i] = NULL;
+        if (!rc && k->text[i] && to[i] && to[i][0]) rc = cm_write_file_atomic(to[i], k->text[i], k->len[i], &cand);
+        free(k->text[i]);
+        k->text[i] = NULL;
     }
-    return CM_OK;
+    return rc;
+}
+
+int cp_protocol_keep_summaries(cp_protocol *pr, const char *flow_json, const char *mech_json)
+{
+    cp_kept_summaries k;
+    cp_protocol_take_summaries(pr, &k);
+    return cp_kept_summaries_write(&k, flow_json, mech_json);
 }

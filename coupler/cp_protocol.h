@@ -148,6 +148,15 @@ int cp_protocol_mech(cp_protocol *pr, const cp_mech_call *mc, cp_progress *acc, 
  * atomic, not durable), for cp_production and the user; the other iterations' are read
  * from the channel only. A no-op when the summaries came as files. */
 int cp_protocol_keep_summaries(cp_protocol *pr, const char *flow_json, const char *mech_json);
+/* The same, in two parts, for a writer that runs later (the commit's job thread): the texts
+ * taken out of pr (text[i] NULL: none; pr keeps no pointer to them), then written to the two
+ * paths and freed (the texts are freed whatever the outcome; a kept set all NULL is a no-op). */
+typedef struct {
+    char *text[2];
+    size_t len[2];
+} cp_kept_summaries;
+void cp_protocol_take_summaries(cp_protocol *pr, cp_kept_summaries *out);
+int cp_kept_summaries_write(cp_kept_summaries *k, const char *flow_json, const char *mech_json);
 /* The summary of the last flow call (which = 0) or of the last mechanics call with an import
  * (1) as its launch parsed and checked it (exchange/summary.h), whichever way it came; NULL
  * before such a call (or a failed parse). Owned by pr, valid until the next such call. */
@@ -166,18 +175,17 @@ int cp_protocol_flow_save_end(cp_protocol *pr, cp_progress *acc);
  * logdir), for a checkpoint after the step (a failed session's end: coupler/cp_run.c). */
 int cp_protocol_save_accepted(cp_protocol *pr, long n, int k, long session, const char *logdir, cp_progress *acc);
 
-/* Overlap: the loop's file work that the next call does not read (the commit of the step
- * just accepted: coupler/cp_run.c), done while a persistent worker computes. fn(ctx) is run
- * once, by the next call sent to a worker, right after its line is sent and before its reply
- * is awaited, or by cp_protocol_overlap_flush(). Accounting (cp_progress): the part of fn's
- * wall time beyond the worker's reported wall time is io (the loop waited on its own file
- * work), the rest w_overlap (hidden behind the worker); that call's spawn is its round trip
- * minus the larger of the two. fn's status and message are kept for the flush. fn may set
- * the next job (its next part, for the call after) with cp_protocol_overlap_set(); the flush
- * runs them all. */
-void cp_protocol_overlap_set(cp_protocol *pr, int (*fn)(void *ctx), void *ctx);
-/* Runs a job still pending (its whole wall time as io in acc), then returns the status of
- * the last job (its message set again: CM_OK when none failed) and forgets it. */
+/* Overlap: the loop's file work that the coming calls do not read (the commit of the step
+ * just accepted: coupler/cp_run.c), done on a thread of its own while the loop goes on with
+ * the next step's calls (on a second core: the loop's thread mostly waits on a worker).
+ * cp_protocol_overlap_set awaits a job still running, then starts fn(ctx) on the thread (or,
+ * when no thread can be made, runs it at once, its wall time io in acc). fn must touch only
+ * what the loop leaves alone until the flush (coupler/cp_run.c: the step's pending commit).
+ * cp_protocol_overlap_flush awaits it: the time waited is io in acc, the rest of the job's
+ * wall time w_overlap (hidden, not part of the total); it returns the status of the first
+ * job that failed since the last flush (its message set again; CM_OK when none) and forgets
+ * it. cp_protocol_free awaits a job still running. */
+void cp_protocol_overlap_set(cp_protocol *pr, int (*fn)(void *ctx), void *ctx, cp_progress *acc);
 int cp_protocol_overlap_flush(cp_protocol *pr, cp_progress *acc);
 
 #endif

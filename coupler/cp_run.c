@@ -80,17 +80,21 @@ typedef struct {
      * from its file first) and the block the next flow call takes (one of those) */
     ex_xblock *b_f2m, *b_m2f, *b_rel, *b_acc;
     const ex_xblock *b_in;
-    /* the accepted step's commit, left for the next worker call to run while the worker
-     * computes (accept_step, commit_rest; cp_protocol_overlap_set) */
+    /* the accepted step's commit, run on the protocol's job thread while the loop goes on
+     * with the next step's calls (accept_step, commit_rest; cp_protocol_overlap_set): the job
+     * owns pend until the flush (commit_flush), and the loop leaves rd alone until then */
     struct {
         int on, ckpt, blocks;
         int commit;              /* progress.json is written (0: state_files = checkpoints between them) */
-        int stage;               /* commit_stage(): the next of its two stages */
+        int hashed;              /* sf holds the hashes the commit recorded (for pg at the flush) */
         long n;
         int k;
         cp_step_files sf;
         cp_progress before, rec; /* the record before the step, and the step's */
-        ex_xblock *f2m;          /* its flow_to_mech block (owned); the mech_to_flow is b_acc */
+        ex_xblock *f2m;          /* its flow_to_mech block (owned) */
+        cp_kept_summaries sums;  /* the accepted iteration's summaries from the channel (owned) */
+        char fs_json[PATHN], ms_json[PATHN]; /* ... and where they go */
+        const ex_xblock *m2f;    /* its mech_to_flow block (b_acc: freed only after the flush) */
     } pend;
 } cp_ctx;
 
@@ -251,9 +255,6 @@ static int flow_call(cp_ctx *x, long n, int k, const char *logdir, int attempt, 
                              x->pg.step == x->disk_step, pipe ? x->b_in : NULL, pipe ? &got : NULL};
     int rc = cp_protocol_flow(x->pr, &fc, &x->pg);
     x->transient = cp_protocol_transient(x->pr);
-    /* the last step's commit runs in stages while the workers compute (accept_step): its
-     * first stage in this call, the rest in the mechanics call, whose flush reports a
-     * failure; after a failed call, the next call or the flush runs what is left */
     if (rc) return rc;
     x->flow_converged = cp_protocol_flow_converged(x->pr);
     if (!pipe) return xf_read(x, f2m, &x->xf_f2m);
@@ -281,8 +282,6 @@ static int mech_call(cp_ctx *x, long n, int k, const char *logdir, int attempt, 
     char js[PATHN];
     int rc = cp_protocol_mech(x->pr, &mc, &x->pg, ci, js, sizeof js);
     x->transient = cp_protocol_transient(x->pr);
-    int orc = cp_protocol_overlap_flush(x->pr, &x->pg);
-    if (orc) return orc;
     if (rc) return rc;
     if (sav_in) cp_sfmt(x->msg_extra, sizeof x->msg_extra, "%s", js);
     if (!pipe) return m2f ? xf_read(x, m2f, &x->xf_m2f) : CM_OK;
@@ -311,6 +310,7 @@ typedef struct {
     double r_phi, r_p;
     char ms_json[PATHN];
     char fs_json[PATHN];       /* the accepted iteration's flowsim summary */
+    cp_kept_summaries sums;    /* their texts from the channel, for the commit to write (piped) */
     int saved;                 /* the accepted iteration wrote its SAV itself (no deferred save) */
     int ckpt;                  /* the step's flow state and SAV are written (promoted to state/ and mech/):
                                   every step, or (cp_protocol_in_memory) a checkpoint's only */
@@ -574,10 +574,16 @@ static int step_iterate(cp_ctx *x, long n, double t0, double dt, int attempt, st
     return CM_OK;
 }
 
+static int commit_flush(cp_ctx *x);
+
 static int step_attempt(cp_ctx *x, long n, double t0, double dt, int attempt, step_out *so)
 {
     int defer = deferring(x);
     int rc = step_iterate(x, n, t0, dt, attempt, so);
+    /* the step before's commit (its job ran beside this step's calls) ends before this one
+     * decides a checkpoint or writes anything of its own */
+    int frc = commit_flush(x);
+    if (!rc) rc = frc;
     /* state_files = checkpoints: the workers keep the accepted state in memory, and only a
      * checkpoint (cp_rundir_checkpoint_due: the cadence, the last step) writes it */
     so->ckpt = !cp_protocol_in_memory(x->pr) || cp_rundir_checkpoint_due(x->rd, &x->cfg, n, t0 + dt);
@@ -602,8 +608,10 @@ static int step_attempt(cp_ctx *x, long n, double t0, double dt, int attempt, st
         if (rc2) x->transient = cp_protocol_transient(x->pr);
     }
     cp_protocol_forget_kept(x->pr);
-    /* the accepted iteration's summaries, when they came on the workers' channel */
-    if (!rc) {
+    /* the accepted iteration's summaries, when they came on the workers' channel: written
+     * with the commit (on its job thread when the blocks are piped: accept_step), else now */
+    if (!rc && piped(x)) cp_protocol_take_summaries(x->pr, &so->sums);
+    else if (!rc) {
         double tw = cm_wall_s();
         rc = cp_protocol_keep_summaries(x->pr, so->fs_json, so->ms_json);
         x->pg.w_io += cm_wall_s() - tw;
@@ -640,31 +648,31 @@ static int ts_diverging(cp_ctx *x)
  * write: exchange/xblock.h), its exchange folder, history.csv, the hashes, then the commit
  * (progress.json), then the clean-up. Nothing the next step's calls read: they start from
  * the promoted state and SAV and from the blocks in memory. With persistent workers it runs
- * while the next call's worker computes (cp_protocol_overlap_set, the next call's flush
- * reports its failure), else at once. A kill before it ends leaves the last commit's
- * record, which a resume continues from (the step's row and files after it are dropped or
- * written again). */
-static int commit_stage(cp_ctx *x, int one_stage)
+ * on the protocol's job thread while the next step's calls go on (cp_protocol_overlap_set;
+ * the flush at the step's end or before anything reads the run folder reports its failure),
+ * else at once. It touches x->pend, x->rd and the files only (the loop leaves them alone
+ * until the flush); the hashes reach x->pg at the flush. A kill before it ends leaves the
+ * last commit's record, which a resume continues from (the step's row and files after it are
+ * dropped or written again). */
+static int commit_rest(cp_ctx *x)
 {
     if (!x->pend.on) return CM_OK;
     const cp_config *c = &x->cfg;
     long n = x->pend.n;
     int k = x->pend.k;
     int rc = CM_OK;
-    if (x->pend.stage == 0) {
-        x->pend.stage = 1;
-        if (x->pend.blocks) {
-            char f2m[PATHN], m2f[PATHN];
-            const cm_io cand = {0, NULL};
-            rc = cp_iter_path(x->run, n, k, 0, "flow_to_mech", f2m, sizeof f2m);
-            if (!rc) rc = cp_iter_path(x->run, n, k, 0, "mech_to_flow", m2f, sizeof m2f);
-            if (!rc && x->pend.f2m) rc = ex_xblock_write_file(x->pend.f2m, f2m, &cand);
-            if (!rc && x->b_acc) rc = ex_xblock_write_file(x->b_acc, m2f, &cand);
-        }
-        ex_xblock_free(x->pend.f2m);
-        x->pend.f2m = NULL;
-        if (!rc && one_stage) return CM_OK;
+    if (x->pend.blocks) {
+        char f2m[PATHN], m2f[PATHN];
+        const cm_io cand = {0, NULL};
+        rc = cp_iter_path(x->run, n, k, 0, "flow_to_mech", f2m, sizeof f2m);
+        if (!rc) rc = cp_iter_path(x->run, n, k, 0, "mech_to_flow", m2f, sizeof m2f);
+        if (!rc && x->pend.f2m) rc = ex_xblock_write_file(x->pend.f2m, f2m, &cand);
+        if (!rc && x->pend.m2f) rc = ex_xblock_write_file(x->pend.m2f, m2f, &cand);
     }
+    ex_xblock_free(x->pend.f2m);
+    x->pend.f2m = NULL;
+    int src = cp_kept_summaries_write(&x->pend.sums, x->pend.fs_json, x->pend.ms_json);
+    if (!rc) rc = src;
     x->pend.on = 0;
     if (!rc) rc = cp_iter_accept(x->run, n, k, c->keep_iter_all);
     /* history.csv's row (not synced): the checkpoint makes it durable with the step's files */
@@ -677,7 +685,7 @@ static int commit_stage(cp_ctx *x, int one_stage)
     if (!rc) rc = cp_rundir_hash_files(x->rd, n, k, &x->pend.sf);
     if (!rc) {
         cp_rundir_record_hashes(&x->pend.rec, &x->pend.sf);
-        cp_rundir_record_hashes(&x->pg, &x->pend.sf);
+        x->pend.hashed = 1;
         x->pend.rec.w_total = x->w_total_at_start + (cm_wall_s() - x->t_session0);
         rc = cp_rundir_commit(x->rd, &x->pend.rec, x->pend.ckpt);
     }
@@ -692,28 +700,24 @@ static int commit_stage(cp_ctx *x, int one_stage)
     return CM_OK;
 }
 
-/* The whole of it at once (no persistent workers, and the flush). */
-static int commit_rest(cp_ctx *x) { return commit_stage(x, 0); }
+static int commit_job(void *vx) { return commit_rest(vx); }
 
-/* The job of the calls after an accept: a stage a call, so that the step's first flow call
- * hides the exchange files' writing and its first mechanics call the rest (a flow call of
- * the report's column takes 0.2-0.3 ms, the whole commit ~1.2 ms: inside one call most of
- * it was waited on); the second stage is armed for the next call. */
-static int commit_stage_cb(void *vx)
+/* A commit still pending or running done now (before anything reads the run folder, decides
+ * a checkpoint or ends the session), its failure reported; the hashes it recorded reach pg. */
+static int commit_flush(cp_ctx *x)
 {
-    cp_ctx *x = vx;
-    int rc = commit_stage(x, 1);
-    if (!rc && x->pend.on) cp_protocol_overlap_set(x->pr, commit_stage_cb, x);
+    int rc = x->pr ? cp_protocol_overlap_flush(x->pr, &x->pg) : CM_OK;
+    if (!rc && x->pend.on) rc = commit_rest(x); /* no job took it */
+    if (x->pend.hashed) {
+        cp_rundir_record_hashes(&x->pg, &x->pend.sf);
+        x->pend.hashed = 0;
+    }
     return rc;
 }
 
-/* A commit still pending done now (before anything reads the run folder or ends the
- * session), its failure reported. */
-static int commit_flush(cp_ctx *x) { return x->pr ? cp_protocol_overlap_flush(x->pr, &x->pg) : commit_rest(x); }
-
 /* The accepted iteration's files promoted, its results and history row added, then the
  * commit (progress.json), then the clean-up (cp_rundir.h). */
-static int accept_step(cp_ctx *x, long n, double t, double dt, double dt_next, const step_out *so)
+static int accept_step(cp_ctx *x, long n, double t, double dt, double dt_next, step_out *so)
 {
     const cp_config *c = &x->cfg;
     cp_progress *p = &x->pg;
@@ -721,7 +725,12 @@ static int accept_step(cp_ctx *x, long n, double t, double dt, double dt_next, c
     double tw = cm_wall_s();
     /* a lagged split can "finish" with a wrong answer when it takes only a few long steps at
      * tau > 1: remember the strength (from the step's start state) so the summary says so */
-    CM_TRY(commit_flush(x)); /* the step before's, when no call ran it (none pending: a no-op) */
+    int frc = commit_flush(x); /* the step before's, when no call ran it (none pending: a no-op) */
+    /* the summaries' texts are the commit's from here on (a failed accept frees them) */
+    cp_kept_summaries_write(&x->pend.sums, NULL, NULL);
+    x->pend.sums = so->sums;
+    memset(&so->sums, 0, sizeof so->sums);
+    CM_TRY(frc);
     if (x->tau_step > p->tau_max) { p->tau_max = x->tau_step; p->tau_cell = x->tau_step_cell; }
     /* results from the accepted iteration: history.csv's row (written by commit_rest, not
      * synced: a checkpoint makes it durable with the step's files, one batch of fsyncs) */
@@ -730,8 +739,8 @@ static int accept_step(cp_ctx *x, long n, double t, double dt, double dt_next, c
                                 so->ms_json, so->fs_json, n, t, dt, k, so->r_phi, so->r_p));
     cp_rundir_hist_add(x->rd, "\n");
     /* the accepted candidates renamed into state/ and mech/ now (the next step's calls read
-     * them), the record of the step taken; the rest of the commit (commit_rest) runs while
-     * the next call's worker computes, or at once without persistent workers */
+     * them), the record of the step taken; the rest of the commit (commit_rest) runs on the job
+     * thread during the next step's calls, or at once without persistent workers */
     cp_step_files sf;
     const int mem = cp_protocol_in_memory(x->pr);
     if (so->ckpt) {
@@ -755,9 +764,10 @@ static int accept_step(cp_ctx *x, long n, double t, double dt, double dt_next, c
     x->pend.f2m = x->pend.blocks ? x->b_f2m : NULL; /* the next flow call replaces b_f2m */
     if (x->pend.blocks) x->b_f2m = NULL;
     x->pend.on = 1;
-    x->pend.stage = 0;
-    if (x->pend.blocks) cp_protocol_overlap_set(x->pr, commit_stage_cb, x);
-    else CM_TRY(commit_rest(x));
+    x->pend.hashed = 0;
+    cp_sfmt(x->pend.fs_json, sizeof x->pend.fs_json, "%s", so->fs_json);
+    cp_sfmt(x->pend.ms_json, sizeof x->pend.ms_json, "%s", so->ms_json);
+    if (!x->pend.blocks) CM_TRY(commit_rest(x));
     p->w_io += cm_wall_s() - tw;
     if (c->predictor_linear) { /* this step's first input becomes the step before's */
         double *t1 = x->pr_phi, *t2 = x->pr_p;
@@ -771,6 +781,10 @@ static int accept_step(cp_ctx *x, long n, double t, double dt, double dt_next, c
         x->b_acc = x->b_m2f;
         x->b_m2f = NULL;
         x->b_in = NULL;
+    }
+    if (x->pend.blocks) { /* the rest of the commit on the job thread, from here on */
+        x->pend.m2f = x->b_acc;
+        cp_protocol_overlap_set(x->pr, commit_job, x, p);
     }
     return CM_OK;
 }

@@ -20,19 +20,19 @@ static void put_wall(cm_json *j, const cp_summary_in *in)
     cm_json_num(j, "other", p->w_other);
     cm_json_str(j, "split", "flow: flowsim's Newton iterations; mech: mechsim's solves; io: file reads and writes "
                 "waited on: the coupler's (exchange files read and validated, batch files, history, progress, "
-                "summaries kept in logs/, an accepted step's commit) and the children's own (the flow state "
+                "an accepted step's commit when the loop waited for it) and the children's own (the flow state "
                 "read, written and read back, restore's read of the SAV with its model's copy, save, exchange "
                 "and results files); other: the rest of the children's wall time outside Newton and solves (a "
                 "simulation's set-up and start state, the secondaries outside Newton, the received block "
                 "applied and the reply's built, the production account) and the coupler's work on each call "
                 "in memory (frames encoded, decoded and checked, summaries parsed and checked); spawn: see "
-                "spawn_method; io_overlapped (not part of total): the coupler's file work done while a "
-                "persistent worker computed (an accepted step's exchange files, history row, hashes and commit, "
-                "during the next step's first flow and mechanics calls), which the loop did not wait on");
+                "spawn_method; io_overlapped (not part of total): the coupler's file work done on its own thread "
+                "while the loop went on (an accepted step's exchange files, the summaries kept in logs/, history "
+                "row, hashes and commit, during the next step's calls), which the loop did not wait on");
     cm_json_str(j, "spawn_method", in->cfg->workers == CP_WORKERS_PERSISTENT
-                ? "per call: round trip seen by the coupler minus the worker's own reported wall_s, or minus the "
-                  "overlapped file work when that was longer (command and reply over the socket, the worker's "
-                  "summary and frame encoding; a worker's start and scene load fall into its first call)"
+                ? "per call: round trip seen by the coupler minus the worker's own reported wall_s (command and "
+                  "reply over the socket, the worker's summary and frame encoding; a worker's start and scene load "
+                  "fall into its first call)"
                 : "per call: child wall time seen by the coupler minus the child's own "
                   "reported wall_s (process start, dynamic linking, exit, reaping)");
     cm_json_end_object(j);
