@@ -38,6 +38,20 @@ static long env_long(const char *name)
     return v && *v ? strtol(v, NULL, 10) : 0;
 }
 
+/* Whether call is one of the comma-separated numbers of variable name (test hooks). */
+static int env_names(const char *name, long call)
+{
+    const char *v = getenv(name);
+    while (call && v && *v) {
+        char *end;
+        long c = strtol(v, &end, 10);
+        if (end == v) return 0;
+        if (c == call) return 1;
+        v = *end == ',' ? end + 1 : NULL;
+    }
+    return 0;
+}
+
 /* The child's environment: ours without HBSIM_FAULT, plus HBSIM_FAULT=... for the one
  * launch HBSIM_CP_FAULT names. One malloc'ed block: the array, then that variable's text. */
 #define ENV_FAULT_MAX 256
@@ -88,7 +102,7 @@ static int proc_run(char *const argv[], const char *log_path, double limit_s, cp
     posix_spawn_file_actions_destroy(&fa);
     free(env);
     if (err) CM_FAIL(CM_ERR_IO, "cannot start %s: %s", argv[0], strerror(err));
-    if (call && env_long("HBSIM_CP_KILL") == call) kill(pid, SIGKILL);
+    if (env_names("HBSIM_CP_KILL", call)) kill(pid, SIGKILL);
     int status = 0;
     /* woken the moment the child ends (a pidfd is readable then); without pidfds, polled
      * every 0.2 ms doubling to 5 ms (a few ms late a call: a cost per call) */
@@ -263,7 +277,7 @@ int cp_worker_send_frame(cp_worker *w, const char *line, const char *frame, size
         off += (size_t)k;
     }
     free(msg);
-    if (env_long("HBSIM_CP_KILL") == w->call) kill((pid_t)w->pid, SIGKILL);
+    if (env_names("HBSIM_CP_KILL", w->call)) kill((pid_t)w->pid, SIGKILL);
     return CM_OK;
 }
 

@@ -14,7 +14,8 @@
  *                               HBSIM_FAULT, so a fault hits exactly one child; CALL 0
  *                               names the persistent workers' starts (each of them then
  *                               runs with HBSIM_FAULT=SITE:N);
- *   HBSIM_CP_KILL=CALL          the CALL-th launch is killed with SIGKILL as it starts;
+ *   HBSIM_CP_KILL=CALL[,CALL..] the CALL-th launch is killed with SIGKILL as it starts
+ *                               (each call named);
  *   HBSIM_CP_SELFKILL=CALL      the coupler kills itself (SIGKILL) after that launch ends.
  * Calls are counted (in the counter the caller passes: no static state) alike for launches
  * and persistent-worker calls (cp_worker_call), so

@@ -514,6 +514,55 @@ TEST(cp_killed_worker_goes_back_to_the_last_checkpoint)
     CHECK(in_place >= 1);
 }
 
+/* The n-th call number (1-based, in the log's order) of the calls that started step 2 in a
+ * run's flow worker log (one a session: its first flow call of that step); 0 if fewer. */
+static int step2_start(const char *run, int nth)
+{
+    char out[4096];
+    if (t_run(out, sizeof out, "awk '/^== call [0-9]+: .* --step 2 --iter 0 / {sub(\":\", \"\", $3); print $3}' "
+              "%s/logs/flow_worker.log | sed -n %dp", run, nth) != 0) return 0;
+    return atoi(out);
+}
+
+/* The going back is bounded (coupler/cp_run.c CP_ROLLBACKS = 3): a worker killed in step 2
+ * of the 4-step column with a checkpoint at step 0 only (step 1's state in memory) sends the
+ * run back to step 0, and a fourth such kill in one command stops it there with the reason,
+ * still resumable: `coupler resume` ends with the uninterrupted run's history. The kill
+ * points: the first call of step 2, and after each return the same call of the session's
+ * repeat (a session after a return makes the same calls: its period read from a run with
+ * the first kill only). */
+TEST(cp_stops_after_three_returns_to_the_last_checkpoint)
+{
+    const char *d = t_tmpdir();
+    char out[16384], clean[4096], one[4096], r[4096], pj[8192];
+    const char *sc = tiny_scene(d, "rb", "checkpoint_steps = 100\ncheckpoint_interval_s = 1e9\n");
+    CHECK_INT(t_run(out, sizeof out, "sed -i 's/^t_end_s = 400$/t_end_s = 1000/' %s", sc), 0);
+    snprintf(clean, sizeof clean, "%s/clean", d);
+    CHECK_MSG(t_run(out, sizeof out, "%s/coupler run %s --out %s --workers persistent --quiet", t_bin(), sc, clean) == 0,
+              "%s", out);
+    int k0 = step2_start(clean, 1);
+    CHECK(k0 > 0);
+    snprintf(one, sizeof one, "%s/one", d);
+    CHECK_MSG(t_run(out, sizeof out, "HBSIM_CP_KILL=%d %s/coupler run %s --out %s --workers persistent 2>&1", k0, t_bin(),
+                    sc, one) == 0, "one kill at call %d: %.2000s", k0, out);
+    CHECK_HAS(out, "back to the last checkpoint (1 of at most 3)");
+    same_history(clean, one, "one return to the last checkpoint");
+    int p = step2_start(one, 2) - k0; /* the session after the return: its step 2 starts p calls later */
+    CHECK_MSG(p > 0, "no second start of step 2 in %s/logs/flow_worker.log", one);
+    snprintf(r, sizeof r, "%s/four", d);
+    int rc = t_run(out, sizeof out, "HBSIM_CP_KILL=%d,%d,%d,%d %s/coupler run %s --out %s --workers persistent 2>&1", k0,
+                   k0 + p, k0 + 2 * p, k0 + 3 * p, t_bin(), sc, r);
+    CHECK_MSG(rc == 1, "four kills (calls %d + %d k): exit %d: %.3000s", k0, p, rc, out);
+    CHECK_HAS(out, "back to the last checkpoint (3 of at most 3)");
+    CHECK_HAS(out, "the run went back to its last checkpoint 3 times in this command and stops there");
+    CHECK(!t_contains(out, "(4 of at most 3)"));
+    snprintf(pj, sizeof pj, "%s/progress.json", r);
+    CHECK_INT((long)t_json_num(pj, "step"), 0);
+    CHECK_MSG(t_run(out, sizeof out, "%s/exchange check -q %s", t_bin(), r) == 0, "%s", out);
+    CHECK_MSG(t_run(out, sizeof out, "%s/coupler resume %s --quiet", t_bin(), r) == 0, "%s", out);
+    same_history(clean, r, "resumed after the run stopped going back");
+}
+
 /* A session that fails with its workers alive ends with a checkpoint of its last accepted
  * step (state_files = checkpoints: written from the workers' memory, coupler/cp_run.c
  * checkpoint_at_failure), so the steps since the last checkpoint are kept. The failure: a
