@@ -51,6 +51,14 @@ struct cp_protocol {
      * (cp_protocol_keep_summaries); NULL: none (or they came as files) */
     char *sum_text[2];
     size_t sum_len[2];
+    /* the last piped iteration call's batch as its step's record (logs/step_N/aA_iK_mech.ini,
+     * written with the step's commit: cp_protocol_take_summaries), and the content names of
+     * the shared batch files written in this session (RUN/logs/batch/: cp_protocol_mech) */
+    char *batch_text;
+    size_t batch_len;
+    char batch_ini[CP_PATHN];
+    unsigned long long batch_known[16];
+    int n_batch_known;
     /* the same two calls' summaries as parsed and checked by launch (whether they came on
      * the channel or as files), for cp_protocol_summary(): the accepted step's row is made
      * from them without reading and parsing the files again */
@@ -225,6 +233,7 @@ void cp_protocol_free(cp_protocol *pr)
     if (pr->workers_up) { cp_worker_free(&pr->wf); cp_worker_free(&pr->wm); }
     free(pr->sum_text[0]);
     free(pr->sum_text[1]);
+    free(pr->batch_text);
     ex_summary_free(pr->sum_doc[0]);
     ex_summary_free(pr->sum_doc[1]);
     free(pr);
@@ -578,6 +587,48 @@ static int write_scratch(const char *path, const char *text, size_t len)
     CM_FAIL(CM_ERR_IO, "cannot write %s: %s", path, e ? strerror(e) : "write failed");
 }
 
+/* FNV-1a, 64 bits (Fowler, Noll, Vo): names a batch by its text. */
+static unsigned long long fnv1a64(const char *s, size_t n)
+{
+    unsigned long long h = 14695981039346656037ULL;
+    for (size_t i = 0; i < n; i++) { h ^= (unsigned char)s[i]; h *= 1099511628211ULL; }
+    return h;
+}
+
+/* A piped iteration call's batch (candidates in memory: keep_iterations = accepted). Its
+ * commands are the same at every iteration of every step but the first's `accept`, so the
+ * worker is given a shared file named by their text, RUN/logs/batch/bHASH.ini, written once a
+ * session (no file written a call; the worker's log names the file of each call), and the
+ * call's own text (its header names the step and iteration) is kept as the step's record,
+ * written to logs/step_N/ with the step's commit if the step accepts this iteration. On
+ * entry ini is that record's path; on return the shared file's. */
+static int shared_batch(cp_protocol *pr, const char *text, size_t len, char *ini, size_t n)
+{
+    const char *body = memchr(text, '\n', len);
+    body = body ? body + 1 : text;
+    size_t bl = len - (size_t)(body - text);
+    unsigned long long h = fnv1a64(body, bl);
+    free(pr->batch_text);
+    pr->batch_text = malloc(len + 1);
+    if (!pr->batch_text) CM_FAIL(CM_ERR_NOMEM, "out of memory");
+    memcpy(pr->batch_text, text, len);
+    pr->batch_text[len] = 0;
+    pr->batch_len = len;
+    cp_sfmt(pr->batch_ini, sizeof pr->batch_ini, "%s", ini);
+    cp_sfmt(ini, n, "%s/logs/batch/b%016llx.ini", pr->run, h);
+    for (int i = 0; i < pr->n_batch_known; i++) if (pr->batch_known[i] == h) return CM_OK;
+    char dir[CP_PATHN], shared[4 * CP_PATHN + 512];
+    cp_sfmt(dir, sizeof dir, "%s/logs/batch", pr->run);
+    CM_TRY(cm_mkdir_p(dir));
+    int sl = cp_sfmt(shared, sizeof shared, "; FLAC3D.INI - a mechanics call of the coupler; the same commands for every "
+                     "call that names this file (the worker's log numbers the calls, logs/step_N/ keeps the accepted "
+                     "iteration's)\n%.*s", (int)bl, body);
+    CM_TRY(write_scratch(ini, shared, (size_t)sl < sizeof shared ? (size_t)sl : sizeof shared - 1));
+    if (pr->n_batch_known < (int)(sizeof pr->batch_known / sizeof pr->batch_known[0]))
+        pr->batch_known[pr->n_batch_known++] = h;
+    return CM_OK;
+}
+
 int cp_protocol_mech(cp_protocol *pr, const cp_mech_call *mc, cp_progress *acc, cp_call_info *ci_out, char *summary,
                      size_t nsum)
 {
@@ -619,7 +670,8 @@ int cp_protocol_mech(cp_protocol *pr, const cp_mech_call *mc, cp_progress *acc, 
         l += cp_sfmt(text + l, sizeof text - (size_t)l, "results %s%s\n", mc->results, final ? "" : " xdmf=no");
     double t0 = cm_wall_s();
     cp_sfmt(ini, sizeof ini, "%s/a%d_i%02d_%s.ini", mc->logdir, mc->attempt, mc->k, what);
-    CM_TRY(write_scratch(ini, text, (size_t)l));
+    if (mc->f2m_blk) CM_TRY(shared_batch(pr, text, (size_t)l, ini, sizeof ini)); /* an iteration's, piped */
+    else CM_TRY(write_scratch(ini, text, (size_t)l));
     acc->w_io += cm_wall_s() - t0;
     cp_sfmt(log, sizeof log, "%s/a%d_i%02d_%s.log", mc->logdir, mc->attempt, mc->k, what);
     cp_sfmt(js, sizeof js, "%s/a%d_i%02d_%s.json", mc->logdir, mc->attempt, mc->k, what);
@@ -740,14 +792,18 @@ void cp_protocol_take_summaries(cp_protocol *pr, cp_kept_summaries *out)
         out->len[i] = pr->sum_len[i];
         pr->sum_text[i] = NULL;
     }
+    out->text[2] = pr->batch_text;
+    out->len[2] = pr->batch_len;
+    cp_sfmt(out->ini, sizeof out->ini, "%s", pr->batch_text ? pr->batch_ini : "");
+    pr->batch_text = NULL;
 }
 
 int cp_kept_summaries_write(cp_kept_summaries *k, const char *flow_json, const char *mech_json)
 {
-    const char *to[2] = {flow_json, mech_json};
+    const char *to[3] = {flow_json, mech_json, k->ini};
     const cm_io cand = {0, NULL}; /* logs: atomic, not durable */
     int rc = CM_OK;
-    for (int i = 0; i < 2; i++) {
+    for (int i = 0; i < 3; i++) {
         if (!rc && k->text[i] && to[i] && to[i][0]) rc = cm_write_file_atomic(to[i], k->text[i], k->len[i], &cand);
         free(k->text[i]);
         k->text[i] = NULL;
@@ -755,9 +811,18 @@ int cp_kept_summaries_write(cp_kept_summaries *k, const char *flow_json, const c
     return rc;
 }
 
+void cp_kept_summaries_free(cp_kept_summaries *k)
+{
+    for (int i = 0; i < 3; i++) {
+        free(k->text[i]);
+        k->text[i] = NULL;
+    }
+}
+
 int cp_protocol_keep_summaries(cp_protocol *pr, const char *flow_json, const char *mech_json)
 {
     cp_kept_summaries k;
     cp_protocol_take_summaries(pr, &k);
+    if (!mech_json) k.ini[0] = 0;
     return cp_kept_summaries_write(&k, flow_json, mech_json);
 }

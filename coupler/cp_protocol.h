@@ -150,13 +150,17 @@ int cp_protocol_mech(cp_protocol *pr, const cp_mech_call *mc, cp_progress *acc, 
 int cp_protocol_keep_summaries(cp_protocol *pr, const char *flow_json, const char *mech_json);
 /* The same, in two parts, for a writer that runs later (the commit's job thread): the texts
  * taken out of pr (text[i] NULL: none; pr keeps no pointer to them), then written to the two
- * paths and freed (the texts are freed whatever the outcome; a kept set all NULL is a no-op). */
+ * paths and freed (the texts are freed whatever the outcome; a kept set all NULL is a no-op).
+ * With them the last piped iteration call's batch (cp_protocol_mech: the worker read a
+ * shared file), text[2], written to ini (logs/step_N/aA_iK_mech.ini) as the step's record. */
 typedef struct {
-    char *text[2];
-    size_t len[2];
+    char *text[3];
+    size_t len[3];
+    char ini[CP_PATHN];
 } cp_kept_summaries;
 void cp_protocol_take_summaries(cp_protocol *pr, cp_kept_summaries *out);
 int cp_kept_summaries_write(cp_kept_summaries *k, const char *flow_json, const char *mech_json);
+void cp_kept_summaries_free(cp_kept_summaries *k); /* the texts, unwritten */
 /* The summary of the last flow call (which = 0) or of the last mechanics call with an import
  * (1) as its launch parsed and checked it (exchange/summary.h), whichever way it came; NULL
  * before such a call (or a failed parse). Owned by pr, valid until the next such call. */

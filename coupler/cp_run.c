@@ -727,7 +727,7 @@ static int accept_step(cp_ctx *x, long n, double t, double dt, double dt_next, s
      * tau > 1: remember the strength (from the step's start state) so the summary says so */
     int frc = commit_flush(x); /* the step before's, when no call ran it (none pending: a no-op) */
     /* the summaries' texts are the commit's from here on (a failed accept frees them) */
-    cp_kept_summaries_write(&x->pend.sums, NULL, NULL);
+    cp_kept_summaries_free(&x->pend.sums);
     x->pend.sums = so->sums;
     memset(&so->sums, 0, sizeof so->sums);
     CM_TRY(frc);

@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 /* ---- the command file ----------------------------------------------------------- */
 
@@ -260,6 +261,14 @@ struct ms_session {
     const ex_xblock *pipe_in;   /* `import -`: the flow_to_mech block mechsim serve received (not owned) */
     ex_xblock *pipe_out;        /* `export -`: the mech_to_flow block for serve to send (owned) */
     int serving;                /* mechsim serve's session: `export -` has a reader */
+    /* the last batch files read (serving): path, what stat said of it, text; the coupler
+     * names the same few files at every iteration (coupler/cp_protocol.c shared_batch) */
+    struct {
+        char *path, *text;
+        size_t len;
+        struct stat st;
+    } bt[4];
+    int bt_next;
 };
 
 int ms_session_create(int restore_cache, ms_session **out)
@@ -289,6 +298,7 @@ void ms_session_free(ms_session *s)
 {
     if (!s) return;
     cache_drop(s);
+    for (int i = 0; i < 4; i++) { free(s->bt[i].path); free(s->bt[i].text); }
     ms_model_free(s->acc);
     ms_solver_free(s->solver);
     ex_xblock_free(s->pipe_out);
@@ -493,6 +503,46 @@ int ms_batch_run(const char *path, const cm_io *io, ms_model **model, ms_batch_s
     return rc;
 }
 
+/* The batch file's text (malloc'ed, *len bytes, NUL-ended). A serving session reads a file
+ * it read before, with the same identity, size and modification time (one stat), from its
+ * copy: the coupler names the same few files at every iteration. */
+static int read_batch(ms_session *ss, const char *path, char **text, size_t *len)
+{
+    struct stat st;
+    int have = ss->serving && stat(path, &st) == 0;
+    for (int i = 0; have && i < 4; i++) {
+        const struct stat *c = &ss->bt[i].st;
+        if (!ss->bt[i].path || strcmp(ss->bt[i].path, path) || st.st_ino != c->st_ino || st.st_dev != c->st_dev ||
+            st.st_size != c->st_size || st.st_mtim.tv_sec != c->st_mtim.tv_sec || st.st_mtim.tv_nsec != c->st_mtim.tv_nsec)
+            continue;
+        *text = malloc(ss->bt[i].len + 1);
+        if (!*text) CM_FAIL(CM_ERR_NOMEM, "out of memory");
+        memcpy(*text, ss->bt[i].text, ss->bt[i].len + 1);
+        *len = ss->bt[i].len;
+        return CM_OK;
+    }
+    CM_TRY(cm_read_file(path, text, len));
+    /* kept for the next calls, under what stat said before the read (a file changed since
+     * is read again next time); best effort: a copy that cannot be made is no error */
+    if (!have) return CM_OK;
+    int i = ss->bt_next;
+    ss->bt_next = (i + 1) % 4;
+    free(ss->bt[i].path);
+    free(ss->bt[i].text);
+    ss->bt[i].path = strdup(path);
+    ss->bt[i].text = malloc(*len + 1);
+    if (!ss->bt[i].path || !ss->bt[i].text) {
+        free(ss->bt[i].path);
+        free(ss->bt[i].text);
+        ss->bt[i].path = ss->bt[i].text = NULL;
+        return CM_OK;
+    }
+    memcpy(ss->bt[i].text, *text, *len + 1);
+    ss->bt[i].len = *len;
+    ss->bt[i].st = st;
+    return CM_OK;
+}
+
 int ms_batch_run_in(ms_session *ss, const char *path, ms_model **model, ms_batch_stats *stats)
 {
     ms_batch_stats dummy;
@@ -500,7 +550,7 @@ int ms_batch_run_in(ms_session *ss, const char *path, ms_model **model, ms_batch
     memset(stats, 0, sizeof *stats);
     char *text = NULL;
     size_t len = 0;
-    int rc = cm_read_file(path, &text, &len);
+    int rc = read_batch(ss, path, &text, &len);
     if (rc != CM_OK) return ss->hooks.agree ? ss->hooks.agree(ss->hooks.ctx, rc) : rc;
     int cap = 16, n = 0;
     command *cmds = malloc(sizeof *cmds * (size_t)cap);

@@ -180,6 +180,31 @@ TEST(cp_workers_serve_protocol)
     CHECK_INT(t_run(out, sizeof out, "%s/mechsim serve extra < /dev/null", t_bin()), 2);
 }
 
+/* mechsim serve reads a batch file it read before from its copy only while the file is the
+ * same (identity, size, modification time: mechsim/batch.c read_batch): a file rewritten in
+ * place between two calls with other commands of the same length, then replaced by another
+ * file (rename), runs the commands it holds each time, as `mechsim batch` would. */
+TEST(cp_workers_mechsim_serve_reads_a_changed_batch_again)
+{
+    const char *d = t_tmpdir();
+    char out[8192], f[4096], g[4096];
+    CHECK_MSG(t_run(out, sizeof out, "%s/mechsim run cases/cp-terzaghi.ini --out %s/m0", t_bin(), d) == 0, "%s", out);
+    snprintf(f, sizeof f, "%s/F.ini", d);
+    snprintf(g, sizeof g, "%s/G.ini", d);
+    /* (the batches name the files by absolute paths: the program runs where the tests run) */
+    CHECK_MSG(t_run(out, sizeof out,
+                    "printf 'restore %s/m0/mech.sav\\nsave %s/a1.sav\\n' > %s && "
+                    "(echo 'batch %s'; while [ ! -s %s/a1.sav ]; do sleep 0.05; done; echo 'batch %s'; sleep 0.5; "
+                    "printf 'restore %s/m0/mech.sav\\nsave %s/b1.sav\\n' > %s; echo 'batch %s'; sleep 0.3; "
+                    "printf 'restore %s/m0/mech.sav\\nsave %s/c1.sav\\n' > %s && mv %s %s; echo 'batch %s'; sleep 0.3) | "
+                    "%s/mechsim serve 2>/dev/null", d, d, f, f, d, f, d, d, f, f, d, d, g, g, f, f, t_bin()) == 0, "[%s]", out);
+    CHECK_MSG(!strcmp(out, "ok\nok\nok\nok\n"), "%s", out);
+    /* the two first calls wrote a1 (the second from the copy), the third b1, the fourth c1 */
+    CHECK_MSG(t_run(out, sizeof out, "cd %s && test -s a1.sav && test -s b1.sav && test -s c1.sav", d) == 0,
+              "a batch changed on disk was not read again");
+    CHECK_MSG(t_run(out, sizeof out, "%s/exchange diff %s/a1.sav %s/c1.sav", t_bin(), d, d) == 0, "%s", out);
+}
+
 /* `flowsim serve` takes a start state from memory only when the --state file has the bytes
  * it read or wrote: the same name with other bytes (here replaced between two calls) is
  * read from the file, and the step ends exactly as `flowsim step` from that file does. */
