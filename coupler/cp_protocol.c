@@ -109,10 +109,10 @@ int cp_protocol_create(const cp_config *c, const char *run, const char *scene, c
     cp_sfmt(pr->flowsim, sizeof pr->flowsim, "%s/flowsim", c->bin_dir);
     cp_sfmt(pr->mechsim, sizeof pr->mechsim, "%s/mechsim", c->bin_dir);
     pr->defer_save = c->workers == CP_WORKERS_PERSISTENT && !strpbrk(run, " \t\r\n");
-    /* MPI workers keep the files of every step (their serve lines have no accepted state:
-     * flowsim/mpi_serve.c); so do granularity = newton (an iterate file per call) and
-     * state_files = every_step */
-    pr->mem = pr->defer_save && !c->ranks_flow && !c->ranks_mech && !c->newton_granular && !c->state_every_step;
+    /* the MPI workers too (flowsim/mpi_serve.c, mechsim/mpi_serve.c: the same serve lines);
+     * granularity = newton (an iterate file per call) and state_files = every_step keep the
+     * files of every step */
+    pr->mem = pr->defer_save && !c->newton_granular && !c->state_every_step;
     int rc = CM_OK;
     if (access(pr->flowsim, X_OK) != 0)
         rc = cm_error_set_at(__FILE__, __LINE__, CM_ERR_IO, "program %s not found (or not executable)", pr->flowsim);

@@ -37,6 +37,7 @@
 #include "fs_reference.h"
 #include "fs_restart.h"
 #include "fs_sim.h"
+#include "fs_snap.h"
 #include "common/fsutil.h"
 #include "common/hugepage.h"
 #include "common/json.h"
@@ -102,17 +103,7 @@ typedef ex_flow_step step_args;
  * call's fresh simulation (fs_sim_create + fs_sim_init: the KLU analysis, the Jacobian
  * pattern, the initial state) is made after the reply, while the coupler runs mechanics;
  * the call then only sets its start state (from memory or the file), applies the mechanics
- * update and steps. */
-typedef struct {
-    double *pv;         /* n x FS_NEQ_MAX */
-    int *st;
-    double *cr;         /* n x NCR: the restart file's cellref columns */
-    double t, dt, cum[2 * FS_NEQ_MAX];
-    long long kc[5];    /* newton, cuts, switches, oscillation locks, steps */
-    double kb[2 * FS_NEQ_MAX];
-} fs_snap;
-#define NCR 9
-
+ * update and steps. The state kept: fs_snap (fs_snap.h). */
 typedef struct {
     char *bytes;        /* the state file's content (NULL: unused slot) */
     size_t len;
@@ -272,68 +263,14 @@ typedef struct {
     long warm_calls, warm_fallbacks;
 } serve_cache;
 
-static void snap_free(fs_snap *sn) { free(sn->pv); free(sn->st); free(sn->cr); memset(sn, 0, sizeof *sn); }
-
 static void sim_recycle(serve_cache *sc, fs_sim *s);
 
 static void entry_free(serve_cache *sc, serve_entry *e)
 {
     free(e->bytes);
-    snap_free(&e->snap);
+    fs_snap_free(&e->snap);
     sim_recycle(sc, e->sim);
     memset(e, 0, sizeof *e);
-}
-
-/* The values fs_restart_write() puts in a restart file (and fs_restart_read() sets). */
-static int snap_take(fs_sim *s, fs_snap *o)
-{
-    int n = fs_sim_n_cells(s);
-    memset(o, 0, sizeof *o);
-    o->pv = malloc(sizeof(double) * (size_t)n * FS_NEQ_MAX);
-    o->st = malloc(sizeof(int) * (size_t)n);
-    o->cr = malloc(sizeof(double) * (size_t)n * NCR);
-    if (!o->pv || !o->st || !o->cr) { snap_free(o); CM_FAIL(CM_ERR_NOMEM, "out of memory"); }
-    memcpy(o->pv, fs_sim_pv(s), sizeof(double) * (size_t)n * FS_NEQ_MAX);
-    memcpy(o->st, fs_sim_states(s), sizeof(int) * (size_t)n);
-    const fs_cellref *r = fs_sim_cellrefs(s);
-    for (int c = 0; c < n; c++) {
-        double *q = &o->cr[(size_t)c * NCR];
-        q[0] = r[c].phi_ref; q[1] = r[c].p_ref; q[2] = r[c].t_ref; q[3] = r[c].comp_1_pa;
-        q[4] = r[c].expan_1_k; q[5] = r[c].kfac_mech; q[6] = r[c].pc_scale; q[7] = r[c].use_peff;
-        q[8] = r[c].t_fixed;
-    }
-    o->t = fs_sim_time(s);
-    o->dt = fs_sim_dt(s);
-    fs_sim_get_cum(s, o->cum, o->cum + FS_NEQ_MAX);
-    const fs_counters *k = fs_sim_counters(s);
-    o->kc[0] = k->newton; o->kc[1] = k->cuts; o->kc[2] = k->switches; o->kc[3] = k->oscillation_locks; o->kc[4] = k->steps;
-    for (int q = 0; q < FS_NEQ_MAX; q++) { o->kb[q] = k->balance_step_worst[q]; o->kb[FS_NEQ_MAX + q] = k->balance_cum[q]; }
-    return CM_OK;
-}
-
-/* On a fresh simulation (fs_sim_create + fs_sim_init), what fs_restart_read() does with the
- * file's values, in its order. */
-static int snap_apply(const fs_snap *sn, fs_sim *s)
-{
-    int n = fs_sim_n_cells(s);
-    memcpy(fs_sim_pv(s), sn->pv, sizeof(double) * (size_t)n * FS_NEQ_MAX);
-    memcpy(fs_sim_states(s), sn->st, sizeof(int) * (size_t)n);
-    fs_cellref *r = fs_sim_cellrefs(s);
-    for (int c = 0; c < n; c++) {
-        const double *q = &sn->cr[(size_t)c * NCR];
-        r[c].phi_ref = q[0]; r[c].p_ref = q[1]; r[c].t_ref = q[2]; r[c].comp_1_pa = q[3];
-        r[c].expan_1_k = q[4]; r[c].kfac_mech = q[5]; r[c].pc_scale = q[6]; r[c].use_peff = (int)q[7];
-        r[c].t_fixed = q[8];
-    }
-    fs_sim_set_time(s, sn->t, sn->dt);
-    CM_TRY(fs_sim_refresh(s));
-    fs_sim_set_cum(s, sn->cum, sn->cum + FS_NEQ_MAX);
-    fs_sim_set_steps(s, (long)sn->kc[4]);
-    fs_counters k = *fs_sim_counters(s);
-    k.newton = sn->kc[0]; k.cuts = sn->kc[1]; k.switches = sn->kc[2]; k.oscillation_locks = sn->kc[3]; k.steps = (long)sn->kc[4];
-    for (int q = 0; q < FS_NEQ_MAX; q++) { k.balance_step_worst[q] = sn->kb[q]; k.balance_cum[q] = sn->kb[FS_NEQ_MAX + q]; }
-    fs_sim_set_counters(s, &k);
-    return CM_OK;
 }
 
 /* A simulation no longer needed, kept for the next call's fresh_sim (or freed). */
@@ -378,7 +315,7 @@ static int fresh_sim(serve_cache *sc, const fs_model *m, const fs_snap *sn, fs_s
     fs_sim *s = NULL;
     int rc = init_sim(sc, m);
     if (!rc) rc = sim_copy(sc, m, sc->init, &s);
-    if (!rc && sn) rc = snap_apply(sn, s);
+    if (!rc && sn) rc = fs_snap_apply(sn, s);
     if (rc) { fs_sim_free(s); s = NULL; }
     *out = s;
     return rc;
@@ -389,7 +326,7 @@ static int acc_set(serve_cache *sc, fs_sim *s)
 {
     entry_free(sc, &sc->acc);
     sc->acc_on = 0;
-    CM_TRY(snap_take(s, &sc->acc.snap));
+    CM_TRY(fs_snap_take(s, &sc->acc.snap));
     sc->acc_on = 1;
     return CM_OK;
 }
@@ -438,7 +375,7 @@ static int serve_start(serve_cache *sc, const fs_model *m, const char *state_in,
     size_t len2 = 0;
     int same = !rc && b && cm_read_file(state_in, &b2, &len2) == CM_OK && len2 == len && memcmp(b, b2, len) == 0;
     *t_io += cm_wall_s() - t0;
-    if (same && snap_take(*out, &fresh_entry->snap) == CM_OK) {
+    if (same && fs_snap_take(*out, &fresh_entry->snap) == CM_OK) {
         fresh_entry->bytes = b;
         fresh_entry->len = len;
         b = NULL;
@@ -512,7 +449,7 @@ static int cmd_step(fs_model *m, const step_args *a, serve_cache *sc, cm_fault *
     int warm = 0, want_plan = !rc && sc && sc->warm_on && a->newton <= 0;
     if (want_plan && warm_key(&np, s, a) != CM_OK) { want_plan = 0; cm_error_clear(); }
     if (want_plan && warm_matches(&sc->plan, s, a)) {
-        warm = snap_take(s, &snap0) == CM_OK;
+        warm = fs_snap_take(s, &snap0) == CM_OK;
         cm_error_clear();
         /* the last call's solver; the plan keeps s's fresh one for this call's end */
         if (warm && sc->plan.ls) sc->plan.ls = fs_sim_swap_solver(s, sc->plan.ls);
@@ -609,7 +546,7 @@ static int cmd_step(fs_model *m, const step_args *a, serve_cache *sc, cm_fault *
          * renames it only after the reply) */
         int rd = !rc && !keep && sc ? cm_read_file(a->save, &wrote.bytes, &wrote.len) : CM_OK;
         t_io += cm_wall_s() - ti;
-        if (!rc && !keep && sc && (rd != CM_OK || snap_take(s, &wrote.snap) != CM_OK)) {
+        if (!rc && !keep && sc && (rd != CM_OK || fs_snap_take(s, &wrote.snap) != CM_OK)) {
             entry_free(sc, &wrote);
             cm_error_clear();
         }
@@ -661,7 +598,7 @@ static int cmd_step(fs_model *m, const step_args *a, serve_cache *sc, cm_fault *
         }
     }
     warm_free(&np);
-    snap_free(&snap0);
+    fs_snap_free(&snap0);
     fs_production_free(prod);
     if (keep && !rc) sc->kept = s;
     else if (sc) sim_recycle(sc, s);
@@ -726,7 +663,7 @@ static void serve_save(const fs_model *m, serve_cache *sc, int argc, char **argv
     }
     serve_entry w;
     memset(&w, 0, sizeof w);
-    if (cm_read_file(sv.state, &w.bytes, &w.len) == CM_OK && snap_take(sc->kept, &w.snap) == CM_OK) {
+    if (cm_read_file(sv.state, &w.bytes, &w.len) == CM_OK && fs_snap_take(sc->kept, &w.snap) == CM_OK) {
         entry_free(sc, &sc->e[1]); /* e[0]: the state the step's iterations started from */
         sc->e[1] = w;
     } else entry_free(sc, &w);

@@ -6,6 +6,7 @@
 #include "flowsim/fs_restart.h"
 #include "flowsim/fs_sim.h"
 #include "flowsim/fs_sim_parts.h"
+#include "flowsim/fs_snap.h"
 #include "flowsim/mpi_part.h"
 #include "flowsim/mpi_sim.h"
 #include "exchange/cmdline.h"
@@ -17,6 +18,7 @@
 #include "common/json.h"
 #include "common/status.h"
 
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -31,6 +33,12 @@ typedef struct {
     cm_fault *fault;
     fs_sim *kept;       /* rank 0: the end state of the last call, when it deferred its save */
     int kept_any;       /* every rank: whether rank 0 keeps one */
+    /* every rank: the accepted state (the coupler's last accepted step; flowsim/main.c's
+     * serve_cache.acc), whole on every rank, as a --state file read by every rank gives it:
+     * set by a call's --state FILE (the state read) or --accept (rank 0's kept end state,
+     * broadcast), taken by --state -, written by rank 0 for `save STATE --accepted` */
+    fs_snap acc;
+    int acc_on;
     const ex_xblock *pipe_in; /* `--mech -`: the mech_to_flow frame of the line, every rank's copy (not owned) */
     char *pipe_out;     /* rank 0, `--export -`: the flow_to_mech block encoded, sent before the reply */
     size_t pipe_out_len;
@@ -67,6 +75,55 @@ static int gather_state(serve_ctx *c, fs_sim *s)
         if (e != MPI_SUCCESS) rc = cm_error_set_at(__FILE__, __LINE__, CM_ERR_INTERNAL, "MPI: gathering the state failed");
     }
     free(cnt);
+    return rc;
+}
+
+/* Rank 0's sn onto every rank (the others' allocated for p.n cells: fs_snap_alloc). */
+static int snap_bcast(serve_ctx *c, fs_snap *sn)
+{
+    size_t n = (size_t)c->p.n;
+    if ((double)n * FS_NEQ_MAX > INT_MAX || (double)n * FS_SNAP_NCR > INT_MAX)
+        CM_FAIL(CM_ERR_INPUT, "%d cells: the accepted state's broadcast counts exceed an int", c->p.n);
+    double sc[2 + 4 * FS_NEQ_MAX];
+    sc[0] = sn->t;
+    sc[1] = sn->dt;
+    memcpy(sc + 2, sn->cum, sizeof sn->cum);
+    memcpy(sc + 2 + 2 * FS_NEQ_MAX, sn->kb, sizeof sn->kb);
+    int e = MPI_Bcast(sc, 2 + 4 * FS_NEQ_MAX, MPI_DOUBLE, 0, c->comm);
+    if (e == MPI_SUCCESS) e = MPI_Bcast(sn->kc, 5, MPI_LONG_LONG, 0, c->comm);
+    if (e == MPI_SUCCESS) e = MPI_Bcast(sn->pv, (int)(n * FS_NEQ_MAX), MPI_DOUBLE, 0, c->comm);
+    if (e == MPI_SUCCESS) e = MPI_Bcast(sn->st, (int)n, MPI_INT, 0, c->comm);
+    if (e == MPI_SUCCESS) e = MPI_Bcast(sn->cr, (int)(n * FS_SNAP_NCR), MPI_DOUBLE, 0, c->comm);
+    if (e != MPI_SUCCESS) CM_FAIL(CM_ERR_INTERNAL, "MPI: broadcasting the accepted state failed");
+    sn->t = sc[0];
+    sn->dt = sc[1];
+    memcpy(sn->cum, sc + 2, sizeof sn->cum);
+    memcpy(sn->kb, sc + 2 + 2 * FS_NEQ_MAX, sizeof sn->kb);
+    return CM_OK;
+}
+
+/* s's state (every rank's whole, just read) becomes the accepted state. */
+static int acc_set(serve_ctx *c, fs_sim *s)
+{
+    fs_snap_free(&c->acc);
+    c->acc_on = 0;
+    CM_TRY(fs_snap_take(s, &c->acc));
+    c->acc_on = 1;
+    return CM_OK;
+}
+
+/* `--accept`: the end state rank 0 kept (the gathered owners' values, what its `save` writes)
+ * becomes the accepted state of every rank. Collective; the status agreed. */
+static int acc_accept(serve_ctx *c)
+{
+    if (!c->kept_any) /* the same on every rank */
+        CM_FAIL(CM_ERR_INPUT, "--accept: no state kept (the last call did not pass --defer-save, or failed)");
+    fs_snap_free(&c->acc);
+    c->acc_on = 0;
+    int rc = cm_mpi_agree(c->comm, c->rank == 0 ? fs_snap_take(c->kept, &c->acc) : fs_snap_alloc(c->p.n, &c->acc));
+    if (rc == CM_OK) rc = cm_mpi_agree(c->comm, snap_bcast(c, &c->acc));
+    if (rc == CM_OK) c->acc_on = 1;
+    else fs_snap_free(&c->acc);
     return rc;
 }
 
@@ -110,17 +167,28 @@ static int call_step(serve_ctx *c, const ex_flow_step *a)
     fs_sim *s = NULL;
     fs_mpi_sim *w = NULL;
     fs_production *prod = NULL;
+    /* --accept first, whatever the call's outcome: the coupler accepted the step the last call ended */
+    int rc = a->accept ? acc_accept(c) : CM_OK;
     if (c->rank == 0) fs_sim_free(c->kept); /* a `save` writes this call's state or none */
     c->kept = NULL;
     c->kept_any = 0;
     c->calls++;
+    if (rc != CM_OK) return rc;
     if (a->newton > 0 || a->iterate)
         CM_FAIL(CM_ERR_INPUT, "--newton/--iterate: the per-iteration coupling is not served by the MPI flavour of "
                 "flowsim (ranks_flow = 0 runs it)");
-    int rc = fs_sim_part_create_bare(m, &s);
+    rc = fs_sim_part_create_bare(m, &s);
     if (rc == CM_OK) rc = fs_sim_init(s);
     rc = cm_mpi_agree(c->comm, rc);
-    if (rc == CM_OK && a->state) rc = cm_mpi_agree(c->comm, fs_restart_read(a->state, s));
+    if (rc == CM_OK && a->state && !strcmp(a->state, "-")) /* the accepted state (acc_on: the same on every rank) */
+        rc = c->acc_on ? cm_mpi_agree(c->comm, fs_snap_apply(&c->acc, s))
+                       : cm_error_set_at(__FILE__, __LINE__, CM_ERR_INPUT, "--state -: no accepted state in memory (a "
+                                         "call's --state FILE or --accept keeps one)");
+    else if (rc == CM_OK && a->state) {
+        rc = cm_mpi_agree(c->comm, fs_restart_read(a->state, s));
+        /* the state the coupler names is the accepted one from now on */
+        if (rc == CM_OK) rc = cm_mpi_agree(c->comm, acc_set(c, s));
+    }
     if (rc == CM_OK && a->dt_s > 0) fs_sim_set_time(s, fs_sim_time(s), a->dt_s);
     /* the call's production account from its start state (main.c: before the import); the
      * start state is whole on every rank */
@@ -175,20 +243,28 @@ static int call_step(serve_ctx *c, const ex_flow_step *a)
     return rc;
 }
 
-/* `save STATE [--no-sync]`: rank 0 writes the kept state (main.c serve_save). */
+/* `save STATE [--no-sync]`: rank 0 writes the kept state, which stays kept for the next
+ * call's --accept; `save STATE --accepted`: rank 0 writes the accepted state, as a restart
+ * of it would hold it (main.c serve_save). */
 static int call_save(serve_ctx *c, int argc, char **argv)
 {
     ex_flow_save sv;
     if (ex_flow_save_parse(argc, argv, &sv) != CM_OK) return CM_ERR_INPUT;
-    if (!c->kept_any) CM_FAIL(CM_ERR_INPUT, "no state kept (the last call did not pass --defer-save, or failed)");
+    if (sv.accepted && !c->acc_on) CM_FAIL(CM_ERR_INPUT, "save --accepted: no accepted state in memory");
+    if (!sv.accepted && !c->kept_any)
+        CM_FAIL(CM_ERR_INPUT, "no state kept (the last call did not pass --defer-save, or failed)");
     int rc = CM_OK;
     if (c->rank == 0) {
         const cm_io io = {!sv.no_sync, c->fault};
-        rc = fs_restart_write(sv.state, c->kept, &io);
-        fs_sim_free(c->kept);
-        c->kept = NULL;
+        fs_sim *s = NULL;
+        if (sv.accepted) { /* a fresh simulation holding it (rare: a failed session's last checkpoint) */
+            rc = fs_sim_part_create_bare(c->m, &s);
+            if (rc == CM_OK) rc = fs_sim_init(s);
+            if (rc == CM_OK) rc = fs_snap_apply(&c->acc, s);
+        }
+        if (rc == CM_OK) rc = fs_restart_write(sv.state, sv.accepted ? s : c->kept, &io);
+        fs_sim_free(s);
     }
-    c->kept_any = 0;
     c->saves++;
     return cm_mpi_agree(c->comm, rc);
 }
@@ -293,6 +369,7 @@ int fs_mpi_serve(MPI_Comm comm, fs_model *m, double rtol)
         fprintf(stderr, "flowsim serve (MPI, %d ranks): %ld calls, %ld deferred saves, %ld frames received, %ld sent\n",
                 c.p.size, c.calls, c.saves, c.frames_in, c.frames_out);
     fs_sim_free(c.kept);
+    fs_snap_free(&c.acc);
     fs_mpi_part_free(&c.p);
     cm_fault_free(c.fault);
     return 0;

@@ -6,7 +6,8 @@
  * MPI); ranks_flow without the MPI program, and with granularity
  * = newton, is refused with exit 2 naming the key; a request stream to the 2-rank worker
  * (a bad line, a step with --defer-save, `save`, a step from that state with the flow->mech
- * export, a damaged frame and a `--mech -` without one) is answered as the serial serve answers it, and its state and export files hold
+ * export, a damaged frame and a `--mech -` without one; then the accepted state: `--state -`,
+ * `--accept`, `save --accepted`) is answered as the serial serve answers it, and its state and export files hold
  * the serial worker's values; a run on MPI workers killed after half its calls resumes (new
  * MPI workers) to the uninterrupted run's history. Skipped (a line says so) when mpiexec or bin-mpi/flowsim
  * ($HBSIM_BIN_MPI) is missing. */
@@ -202,7 +203,7 @@ TEST(mpi_flowsim_serve_answers_as_the_serial_serve)
     const char *mpx = mpiexec();
     if (!*mpx) return;
     const char *d = t_tmpdir();
-    char path[1024], out[16384], req[16384], a[1200], b[1200];
+    char path[1024], out[16384], req[32768], a[1200], b[1200];
     snprintf(path, sizeof path, "%s/line.ini", d);
     t_write_text(path,
                  "[run]\nname = serve-line\nt_end_s = 7200\ndt_init_s = 100\ndt_max_s = 600\n"
@@ -230,7 +231,13 @@ TEST(mpi_flowsim_serve_answers_as_the_serial_serve)
                  "frame 16\nXXXXXXXXXXXXXXXX"                                       /* a damaged frame: error 2 */
                  "--to 3700 --state %s/s1.h5 --save %s/y.h5 --mech -\n"
                  "--to 3700 --state %s/s1.h5 --save %s/y.h5 --mech -\n"              /* no frame: error 2 */
-                 "quit\n", w, w, w, w, w, w, w, w, w, w, w, w, w, w);
+                 /* the accepted state (s1.h5, the last state read): from it, kept; accepted */
+                 "--to 3600 --state - --save %s/a2.h5 --defer-save\n"
+                 "save %s/a2.h5\n"
+                 "--to 5400 --accept --state - --save %s/a3.h5\n"
+                 "save %s/acc.h5 --accepted\n"
+                 "--to 6000 --accept --state - --save %s/x.h5\n"                   /* nothing kept: error 2 */
+                 "quit\n", w, w, w, w, w, w, w, w, w, w, w, w, w, w, w, w, w, w, w);
         snprintf(a, sizeof a, "%s/req.txt", w);
         t_write_text(a, req);
         if (r == 0) snprintf(b, sizeof b, "%s/flowsim serve %s", t_bin(), path);
@@ -245,14 +252,23 @@ TEST(mpi_flowsim_serve_answers_as_the_serial_serve)
         CHECK(t_run(ra[r], sizeof ra[r], "cut -d' ' -f1-2 %s", a) == 0);
     }
     t_info("replies (serial):\n%s", ra[0]);
-    CHECK_HAS(ra[0], "error 2\nerror 2\nok\nok\nok\nerror 2\nerror 2\nerror 2\n");
+    CHECK_HAS(ra[0], "error 2\nerror 2\nok\nok\nok\nerror 2\nerror 2\nerror 2\nok\nok\nok\nok\nerror 2\n");
     CHECK_HAS(ra[1], ra[0]);
-    for (int f = 0; f < 3; f++) {
-        static const char *const files[] = {"s1.h5", "s2.h5", "f2m.h5"};
+    for (int f = 0; f < 6; f++) {
+        static const char *const files[] = {"s1.h5", "s2.h5", "f2m.h5", "a2.h5", "a3.h5", "acc.h5"};
         snprintf(a, sizeof a, "%s/serial/%s", d, files[f]);
         snprintf(b, sizeof b, "%s/np2/%s", d, files[f]);
         int ec = t_run(out, sizeof out, "%s/exchange diff %s %s --rtol 1e-7 --atol 1e-8", t_bin(), a, b);
         CHECK_MSG(ec == 0, "%s differs from the serial worker's:\n%s", files[f], out);
+    }
+    /* from the accepted state (s1.h5's, in memory) to 3600 s is the call that wrote s2.h5
+     * from the file, and `save --accepted` writes what that call kept and --accept took:
+     * the same doubles (fs_snap.h), in either flavour */
+    for (int r = 0; r < 2; r++) {
+        int ec = t_run(out, sizeof out, "%s/exchange diff %s/%s/s2.h5 %s/%s/a2.h5 --rtol 0 --atol 0 && "
+                       "%s/exchange diff %s/%s/a2.h5 %s/%s/acc.h5 --rtol 0 --atol 0", t_bin(), d, who[r], d, who[r],
+                       t_bin(), d, who[r], d, who[r]);
+        CHECK_MSG(ec == 0, "%s: the state from memory differs from the one from the file:\n%s", who[r], out);
     }
     snprintf(a, sizeof a, "%s/serial/j2.json", d);
     snprintf(b, sizeof b, "%s/np2/j2.json", d);
@@ -364,4 +380,127 @@ TEST(mpi_coupled_resume_after_a_kill_matches_the_uninterrupted_run)
     snprintf(a, sizeof a, "%s/full", d);
     snprintf(b, sizeof b, "%s/killed", d);
     monitors_match(a, b, "killed after half its calls and resumed");
+}
+
+/* Terzaghi's column to 20 s (6 steps) with checkpoints every 2 steps and no wall-time cadence
+ * (steps 0, 2, 4 and the last, 6: docs/architecture.md 10), the [coupling] keys `key` (the
+ * MPI ones) and `extra` added, into folder DIR/name; *steps its steps. */
+static int checkpointed_run(const char *d, const char *name, const char *key, const char *extra, int *steps)
+{
+    static char head[65536], tail[65536], scene[140000];
+    char path[1200], out[8192], sj[1300];
+    if (!terzaghi(head, sizeof head, tail, sizeof tail)) return 0;
+    snprintf(path, sizeof path, "%s/%s.ini", d, name);
+    snprintf(scene, sizeof scene, "%s%scheckpoint_steps = 2\ncheckpoint_interval_s = 1e9\n%s%s", head, key, extra, tail);
+    t_write_text(path, scene);
+    int ec = t_run(out, sizeof out, "%s/coupler run %s --out %s/%s --quiet", t_bin(), path, d, name);
+    CHECK_MSG(ec == 0, "%s: exit %d\n%s", name, ec, out);
+    snprintf(sj, sizeof sj, "%s/%s/summary.json", d, name);
+    *steps = (int)t_json_num(sj, "counts.steps");
+    return ec == 0;
+}
+
+/* The number of lines of a file that match a grep -E pattern (-1: no file). */
+static int count_lines(const char *pattern, const char *files)
+{
+    char out[256];
+    if (t_run(out, sizeof out, "cat %s | grep -c -E -e '%s'", files, pattern) > 1) return -1;
+    return atoi(out);
+}
+
+/* state_files = checkpoints with both workers under MPI (flowsim/mpi_serve.c,
+ * mechsim/mpi_serve.c keep the accepted step's state in memory: `--accept`, `--state -`,
+ * `accept`, `restore -`): the run's history.csv is byte for byte that of state_files =
+ * every_step, which writes every step's state and SAV and starts each step from them. The
+ * same arithmetic: the accepted flow state is rank 0's gathered values broadcast to every
+ * rank, the doubles its state file holds and every rank reads back; the accepted model a
+ * copy of the one the SAV holds (ms_sav_clone's contract), and the mechanics workers make
+ * the same solves in the same order. Written: with checkpoints, no step call writes its
+ * state (every flow call defers its save), and the states and SAVs written are the
+ * checkpoints' after step 0 (steps 2, 4, 6: (steps + 1) / 2 with this cadence), counted in
+ * the summary, in the flow worker's `save` lines and in the batch files with a `save`;
+ * with every_step, each step's state and SAV (steps). */
+TEST(mpi_coupled_state_files_checkpoints_equal_every_step)
+{
+    if (!both_mpi_programs()) return;
+    const char *d = t_tmpdir();
+    char key[1400], a[1300], out[8192];
+    snprintf(key, sizeof key, "ranks_flow = 2\nranks_mech = 2\nmpi_bin_dir = %s\n", mpi_bin());
+    int ns[2] = {0, 0};
+    if (!checkpointed_run(d, "every", key, "state_files = every_step\n", &ns[0])) return;
+    if (!checkpointed_run(d, "ckpt", key, "", &ns[1])) return;
+    CHECK_INT(ns[1], ns[0]);
+    CHECK(ns[0] >= 4);
+    CHECK_MSG(t_run(out, sizeof out, "cmp %s/every/history.csv %s/ckpt/history.csv", d, d) == 0, "%s", out);
+    static const char *const run[2] = {"every", "ckpt"};
+    const int ck = (ns[1] + 1) / 2;
+    for (int r = 0; r < 2; r++) {
+        char fl[1300], ini[1300];
+        snprintf(fl, sizeof fl, "%s/%s/logs/flow_worker.log", d, run[r]);
+        snprintf(ini, sizeof ini, "%s/%s/logs/step_*/*.ini", d, run[r]);
+        snprintf(a, sizeof a, "%s/%s/summary.json", d, run[r]);
+        int calls = count_lines("^== call [0-9]+: --to ", fl), written = calls - count_lines("--defer-save", fl);
+        int saves = count_lines("^== call [0-9]+: save ", fl), savs = 0;
+        CHECK(t_run(out, sizeof out, "grep -l '^save ' %s | wc -l", ini) == 0);
+        savs = atoi(out);
+        t_info("%s: %d steps, %d flow calls, %d wrote their state, %d save lines; %d batches saved a SAV; summary "
+               "worker_state_saves %g, worker_sav_saves %g", run[r], ns[r], calls, written, saves, savs,
+               t_json_num(a, "worker_state_saves"), t_json_num(a, "worker_sav_saves"));
+        CHECK(calls > ns[r]);
+        CHECK_INT(savs, r ? ck : ns[r]);
+        CHECK_INT(written + saves, r ? ck : ns[r]);
+        if (r) {
+            CHECK_INT(written, 0);
+            CHECK_INT((int)t_json_num(a, "worker_state_saves"), ck);
+            CHECK_INT((int)t_json_num(a, "worker_sav_saves"), ck);
+            CHECK(count_lines("--state - ", fl) > 0);
+            CHECK(t_run(out, sizeof out, "grep -l '^restore -' %s | wc -l", ini) == 0 && atoi(out) > 0);
+        }
+    }
+}
+
+/* A worker under MPI killed (HBSIM_CP_KILL: SIGKILL of its mpiexec right after the call was
+ * sent) in step 4, which starts from step 3's accepted state, held in the workers' memory
+ * only (step 3 is no checkpoint): the coupler goes back to the checkpoint of step 2 with new
+ * workers, saying which worker took which state, and the run ends as the uninterrupted one.
+ * The flow worker killed (ranks_flow = 2, serial mechanics): history.csv byte for byte (a
+ * flow call's arithmetic does not depend on the worker's past: each call makes its
+ * simulation and its PETSc solver afresh). The mechanics worker killed (both under MPI): each
+ * step's monitors within the coupling tolerances (1 Pa, 1e-8 m, as the tests above), since
+ * the MPI mechanics solve starts its Krylov iteration from the last solve's correction
+ * (mechsim/mpi_solve.c's guess), which a new worker has not: its answers differ from the
+ * uninterrupted run's within the Krylov tolerance, far below the coupling tolerances. */
+TEST(mpi_coupled_killed_worker_goes_back_to_the_last_checkpoint)
+{
+    if (!both_mpi_programs()) return;
+    const char *d = t_tmpdir();
+    char key[1400], path[1300], out[16384], a[1400], b[1300];
+    static const char *const who[2] = {"flow", "mech"};
+    for (int w = 0; w < 2; w++) {
+        snprintf(key, sizeof key, "ranks_flow = 2\n%smpi_bin_dir = %s\n", w ? "ranks_mech = 2\n" : "", mpi_bin());
+        char clean[64];
+        snprintf(clean, sizeof clean, "clean_%s", who[w]);
+        int steps = 0;
+        if (!checkpointed_run(d, clean, key, "", &steps)) return;
+        CHECK(steps >= 5);
+        /* the flow call of step 4's second iteration, and the mechanics call before it */
+        snprintf(a, sizeof a, "%s/%s/logs/flow_worker.log", d, clean);
+        CHECK(t_run(out, sizeof out, "sed -n 's/^== call \\([0-9]*\\): .*--step 4 --iter 1 .*/\\1/p' %s", a) == 0);
+        int call = atoi(out) - w;
+        CHECK(call > 2);
+        snprintf(path, sizeof path, "%s/%s.ini", d, clean);
+        snprintf(b, sizeof b, "%s/killed_%s", d, who[w]);
+        int ec = t_run(out, sizeof out, "HBSIM_CP_KILL=%d %s/coupler run %s --out %s 2>&1", call, t_bin(), path, b);
+        CHECK_MSG(ec == 0, "%s worker killed at call %d: exit %d: %.3000s", who[w], call, ec, out);
+        CHECK_HAS(out, "back to the last checkpoint");
+        CHECK_HAS(out, "which was in its memory only");
+        CHECK_HAS(out, w ? "the mechanics worker" : "the flow worker");
+        CHECK_HAS(out, "accepted");
+        snprintf(a, sizeof a, "%s/summary.json", b);
+        CHECK_INT((int)t_json_num(a, "counts.sessions"), 2);
+        CHECK_INT((int)t_json_num(a, "counts.steps"), steps);
+        snprintf(a, sizeof a, "%s/%s", d, clean);
+        if (!w) CHECK_MSG(t_run(out, sizeof out, "cmp %s/history.csv %s/history.csv", a, b) == 0, "%s", out);
+        else monitors_match(a, b, "the mechanics worker killed in step 4");
+    }
 }
