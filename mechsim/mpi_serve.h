@@ -21,7 +21,10 @@
  * error 2, never trusted), broadcasts the bytes and every rank decodes its copy for the
  * batch's `import -`; `export -` leaves rank 0's block, sent as a frame before `ok`. The
  * other ranks wait for the next line in 1 ms naps (common/mpi_bcast.h); the closing log
- * line counts the frames. batch: one file, the exit code as `mechsim batch`.
+ * line counts the frames. The accepted model (`accept`, `restore -`: batch.h; the coupler's
+ * state_files = checkpoints) is the session's on every rank: every rank holds the whole model,
+ * so `accept` is a copy of it on every rank and `restore -` a copy of that, no message.
+ * batch: one file, the exit code as `mechsim batch`.
  * Both collective over comm; rtol the Krylov tolerance (<= 0: mpi_solve.h's default).
  */
 #ifndef MS_MPI_SERVE_H
