@@ -22,11 +22,11 @@
              kept until the next one) every checkpoint_steps steps (0: off), once
              checkpoint_interval_s of wall time passed since the last, at the last step and at
              the end of a session (coupler/cp_rundir.h; 1 step or 0 s: every step)
-             state_files = checkpoints | every_step (checkpoints): with persistent serial
-             workers the accepted step's flow state and model stay in the workers' memory and
+             state_files = checkpoints | every_step (checkpoints): with persistent workers
+             (serial or MPI) the accepted step's flow state and model stay in the workers' memory and
              are written (state/, mech/) only at the checkpoints, which are then the commits
              (progress.json); every_step: written and committed every step, as spawn workers
-             and MPI workers always do (docs/architecture.md 10)
+             always do (docs/architecture.md 10)
              mech_results = outputs | every_step (outputs): the accepted iteration's mechanics
  *             fields (step_N/iter_K/mech_results.h5, the mechanics of `exchange xdmf RUN`) in
  *             the steps that reach a time of [output] times_s | times_d and in the last step,

@@ -65,7 +65,7 @@ int cp_protocol_deferring(const cp_protocol *pr);
  * fails with CM_ERR_FORMAT naming the call. */
 int cp_protocol_pipe(const cp_protocol *pr);
 
-/* state_files = checkpoints with serial persistent workers (cp_config.h): the accepted step's
+/* state_files = checkpoints with persistent workers, serial or MPI (cp_config.h): the accepted step's
  * flow state and model stay in the workers' memory (flowsim serve's --accept and `--state
  * -`, mechsim's batch `accept` and `restore -`), written only by the saves of a checkpoint
  * (cp_protocol_flow_save_begin and a mechanics call without sav_in: they write what the

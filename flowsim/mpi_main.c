@@ -45,7 +45,8 @@ static const char *USAGE =
     "Structured meshes with sources and wells; no inactive cells or restart yet (exit 2).\n"
     "serve: `flowsim serve`, the coupler's persistent worker ([coupling] ranks_flow = N),\n"
     "every call's steps on the N ranks (rank 0 reads the calls, writes the replies, the state,\n"
-    "the flow->mech file and the summary); whole steps only (no --newton/--iterate).\n"
+    "the flow->mech file and the summary); whole steps only (no --newton/--iterate); the\n"
+    "accepted state (--accept, --state -, save STATE --accepted) kept whole on every rank.\n"
     "Other commands (check, step): the serial bin/flowsim.\n"
     "exit codes: 0 ok, 2 bad input, 3 did not converge, 1 other failures\n";
 
