@@ -89,6 +89,7 @@ int cp_proc_run(char *const argv[], const char *log_path, double limit_s, long *
 static int proc_run(char *const argv[], const char *log_path, double limit_s, cp_proc_result *res, long call)
 {
     memset(res, 0, sizeof *res);
+    res->worker_wall_s = NAN;
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, log_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -338,6 +339,7 @@ static int reply_complete(const char *buf, size_t got, size_t *sstart, size_t *s
 int cp_worker_finish(cp_worker *w, double limit_s, char *reply, int n, cp_proc_result *res)
 {
     memset(res, 0, sizeof *res);
+    res->worker_wall_s = NAN;
     reply[0] = 0;
     double t0 = w->t_call;
     int dead = w->dead, bad = 0;
@@ -404,14 +406,18 @@ int cp_worker_finish(cp_worker *w, double limit_s, char *reply, int n, cp_proc_r
         worker_kill(w);
         res->exit_code = 1;
         snprintf(reply, (size_t)n, "a malformed reply (a bad frame line, or no reply line)");
-    } else if (!strcmp(reply, "ok")) {
-        res->exit_code = 0;
     } else {
-        char *end = NULL;
-        long code = !strncmp(reply, "error ", 6) ? strtol(reply + 6, &end, 10) : 0;
-        res->exit_code = code > 0 && code < 256 ? (int)code : 1;
-        if (end && *end == ' ') memmove(reply, end + 1, strlen(end + 1) + 1);
-        if (!w->keep_on_error) worker_kill(w);
+        /* `ok [T_S]` or `error CODE MESSAGE` (exchange/cmdline.h); anything else is exit 1 */
+        int code = 1;
+        const char *msg = reply;
+        double ww = NAN;
+        if (ex_serve_reply_read(reply, &code, &msg, &ww) != CM_OK) { cm_error_clear(); code = 1; msg = reply; }
+        res->exit_code = code;
+        res->worker_wall_s = ww;
+        if (code != 0) {
+            if (msg != reply) memmove(reply, msg, strlen(msg) + 1);
+            if (!w->keep_on_error) worker_kill(w);
+        }
     }
     if (env_long("HBSIM_CP_SELFKILL") == w->call) raise(SIGKILL);
     return CM_OK;

@@ -33,6 +33,7 @@ typedef struct {
     int signal;       /* 0 or the signal number */
     int timed_out;
     double wall_s;    /* launch to reap, as the parent saw it */
+    double worker_wall_s; /* a worker's `ok T_S` reply: its own time on the call (NaN: none) */
 } cp_proc_result;
 
 /* calls: the caller's count of its calls (one per coupler run: cp_protocol.h), incremented,

@@ -466,8 +466,12 @@ static int launch(cp_protocol *pr, const ex_argv *v, const char *log, const char
         ex_summary_free(pr->sum_doc[keep]);
         pr->sum_doc[keep] = sm;
     } else ex_summary_free(sm);
-    /* the round trip: the worker's wall time, then the channel */
-    acc->w_spawn += fmax(res.wall_s - w, 0.0);
+    /* the round trip: the worker's own time on the call (its `ok T_S`: the line parsed, the
+     * frame decoded, the call, the summary and the frame built; in memory, other beyond the
+     * summary's wall), then the channel (spawn); without T_S all but the summary's wall is spawn */
+    double ww = isfinite(res.worker_wall_s) && res.worker_wall_s >= w ? fmin(res.worker_wall_s, res.wall_s) : w;
+    acc->w_other += ww - w;
+    acc->w_spawn += fmax(res.wall_s - ww, 0.0);
     if (fout) {
         double t0 = cm_wall_s();
         size_t n = 0;

@@ -25,14 +25,17 @@ static void put_wall(cm_json *j, const cp_summary_in *in)
                 "and results files); other: the rest of the children's wall time outside Newton and solves (a "
                 "simulation's set-up and start state, the secondaries outside Newton, the received block "
                 "applied and the reply's built, the production account) and the coupler's work on each call "
-                "in memory (frames encoded, decoded and checked, summaries parsed and checked); spawn: see "
+                "in memory (frames encoded, decoded and checked, summaries parsed and checked), and a persistent "
+                "worker's own (its line parsed, its frame decoded, its summary and frame built); spawn: see "
                 "spawn_method; io_overlapped (not part of total): the coupler's file work done on its own thread "
                 "while the loop went on (an accepted step's exchange files, the summaries kept in logs/, history "
                 "row, hashes and commit, during the next step's calls), which the loop did not wait on");
     cm_json_str(j, "spawn_method", in->cfg->workers == CP_WORKERS_PERSISTENT
-                ? "per call: round trip seen by the coupler minus the worker's own reported wall_s (command and "
-                  "reply over the socket, the worker's summary and frame encoding; a worker's start and scene load "
-                  "fall into its first call)"
+                ? "per call: round trip seen by the coupler minus the worker's own time on the call (its reply "
+                  "`ok T_S`: the line parsed, the frame decoded, the call, its summary and frame built, of which what "
+                  "lies outside the summary's wall_s counts as other): the command and the reply over the socket "
+                  "and the wake-ups; a worker's start and scene load fall into its first call; an MPI worker "
+                  "replies `ok` without T_S: all but its summary's wall_s is spawn"
                 : "per call: child wall time seen by the coupler minus the child's own "
                   "reported wall_s (process start, dynamic linking, exit, reaping)");
     cm_json_end_object(j);

@@ -299,10 +299,33 @@ int ex_serve_reply(FILE *out, int exit_code, const char *message)
     return CM_OK;
 }
 
+int ex_serve_reply_ok(FILE *out, double wall_s)
+{
+    int rc = isfinite(wall_s) && wall_s >= 0 ? fprintf(out, "ok %.17g\n", wall_s) : fputs("ok\n", out);
+    if (rc < 0 || fflush(out) != 0) CM_FAIL(CM_ERR_IO, "serve: cannot write the reply");
+    return CM_OK;
+}
+
 int ex_serve_reply_parse(const char *reply, int *exit_code, const char **msg)
 {
+    double w;
+    return ex_serve_reply_read(reply, exit_code, msg, &w);
+}
+
+int ex_serve_reply_read(const char *reply, int *exit_code, const char **msg, double *wall_s)
+{
     *msg = "";
+    *wall_s = NAN;
     if (!strcmp(reply, "ok") || !strcmp(reply, "ok\n")) { *exit_code = 0; return CM_OK; }
+    if (!strncmp(reply, "ok ", 3)) { /* ok T_S: the worker's wall time on the call */
+        char *e = NULL;
+        double w = strtod(reply + 3, &e);
+        if (e != reply + 3 && (*e == 0 || *e == '\n') && isfinite(w) && w >= 0) {
+            *exit_code = 0;
+            *wall_s = w;
+            return CM_OK;
+        }
+    }
     char *end = NULL;
     if (!strncmp(reply, "error ", 6)) {
         long c = strtol(reply + 6, &end, 10);
@@ -312,7 +335,7 @@ int ex_serve_reply_parse(const char *reply, int *exit_code, const char **msg)
             return CM_OK;
         }
     }
-    CM_FAIL(CM_ERR_FORMAT, "serve reply '%.80s': expected `ok` or `error CODE MESSAGE`", reply);
+    CM_FAIL(CM_ERR_FORMAT, "serve reply '%.80s': expected `ok`, `ok T_S` or `error CODE MESSAGE`", reply);
 }
 
 int ex_serve_frame_write(FILE *out, const char *buf, size_t len)

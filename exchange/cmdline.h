@@ -15,7 +15,10 @@
  * A serve line is the words separated by single spaces and ended by a newline; a word may
  * not be empty or hold white space (the builder refuses such a path: CM_ERR_INPUT naming the
  * option; the caller then spawns the program instead). A reply is one line:
- * `ok` or `error CODE MESSAGE` (CODE the exit code the command would have had).
+ * `ok`, `ok T_S` or `error CODE MESSAGE` (CODE the exit code the command would have had;
+ * T_S the worker's wall time on the call, from its request read to the reply: the line
+ * parsed, the frame decoded, the call, its summary and frame built; the coupler's split of
+ * the round trip, docs/architecture.md 6).
  * Numbers are written with 17 significant digits (strtod reads back the same double).
  * Parse errors are CM_ERR_INPUT naming the option, its argument and what was expected.
  */
@@ -121,6 +124,10 @@ int ex_serve_split(char *line, char **argv, int max, int *argc);
  * replaced by spaces); parse one (CM_ERR_FORMAT when it is neither; *msg points into reply). */
 int ex_serve_reply(FILE *out, int exit_code, const char *message);
 int ex_serve_reply_parse(const char *reply, int *exit_code, const char **msg);
+/* `ok T_S` (wall_s not finite or < 0: `ok`), flushed; and the parse that also gives T_S
+ * (NaN when the reply has none). */
+int ex_serve_reply_ok(FILE *out, double wall_s);
+int ex_serve_reply_read(const char *reply, int *exit_code, const char **msg, double *wall_s);
 
 /* Frames: a binary message on a serve channel (an exchange block, exchange/xblock.h), sent
  * as the line `frame LEN` and LEN bytes. The coupler sends a frame before the command line

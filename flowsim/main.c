@@ -679,6 +679,7 @@ static void serve_save(const fs_model *m, serve_cache *sc, int argc, char **argv
 static void serve_line(fs_model *m, serve_cache *sc, char *line, FILE *out, cm_fault *fault, const char *frame,
                        size_t frame_len)
 {
+    const double t_req = cm_wall_s(); /* the call's whole time here, for the reply (exchange/cmdline.h) */
     char *argv[64];
     int argc = 0;
     if (ex_serve_split(line, argv, 64, &argc) != CM_OK) { ex_serve_reply(out, 2, "too many arguments"); return; }
@@ -714,7 +715,7 @@ static void serve_line(fs_model *m, serve_cache *sc, char *line, FILE *out, cm_f
         free(eb);
     }
     ex_xblock_free(xo);
-    if (!rc) { ex_serve_reply(out, 0, NULL); return; }
+    if (!rc) { ex_serve_reply_ok(out, cm_wall_s() - t_req); return; }
     int ec = fail(rc, "step");
     ex_serve_reply(out, ec, cm_error_msg());
 }

@@ -304,6 +304,9 @@ int fs_mpi_serve(MPI_Comm comm, fs_model *m, double rtol)
             continue;
         }
         MPI_Bcast(line, (int)sizeof line, MPI_CHAR, 0, comm);
+        /* rank 0's time on the call from here (every rank has the line; the naps before it
+         * are the channel's), for the reply `ok T_S` (exchange/cmdline.h) */
+        const double t_req = cm_wall_s();
         char *tok[64];
         int nt = 0, rc;
         if (ex_serve_split(line, tok, 64, &nt) != CM_OK) rc = CM_ERR_INPUT;
@@ -358,7 +361,8 @@ int fs_mpi_serve(MPI_Comm comm, fs_model *m, double rtol)
         c.pipe_out_len = 0;
         int ec = rc == CM_OK ? 0 : cm_exit_code(rc);
         if (ec && c.rank == 0) fprintf(stderr, "flowsim serve: %s: %s\n", cm_status_name(rc), cm_error_msg());
-        if (out) ex_serve_reply(out, ec, ec ? cm_error_msg() : NULL);
+        if (out && !ec) ex_serve_reply_ok(out, cm_wall_s() - t_req);
+        else if (out) ex_serve_reply(out, ec, cm_error_msg());
         fflush(stdout);
         fflush(stderr);
         if (out) fflush(out);

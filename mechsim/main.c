@@ -247,6 +247,7 @@ static int cmd_serve(int argc, char **argv)
             break;
         }
         if (rq == EX_SERVE_TOO_LONG) { ex_serve_reply(out, 2, "line too long"); continue; }
+        const double t_req = cm_wall_s(); /* the call's whole time here, for the reply (exchange/cmdline.h) */
         char *tok[16];
         int nt = 0;
         int ec = ex_serve_split(line, tok, 16, &nt) == CM_OK ? -1 : 2;
@@ -276,7 +277,7 @@ static int cmd_serve(int argc, char **argv)
             free(eb);
         }
         ex_xblock_free(xo);
-        if (!ec) ex_serve_reply(out, 0, NULL);
+        if (!ec) ex_serve_reply_ok(out, cm_wall_s() - t_req);
         else {
             ms_model_free(cur); /* after a failure nothing goes on from a half-done batch */
             cur = NULL;

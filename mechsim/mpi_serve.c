@@ -155,6 +155,9 @@ int ms_mpi_serve(MPI_Comm comm, double rtol)
         if (state == 1) break;
         if (state == 2) { if (out) ex_serve_reply(out, 2, "line too long"); free(frame); frame = NULL; continue; }
         MPI_Bcast(line, (int)sizeof line, MPI_CHAR, 0, comm);
+        /* rank 0's time on the call from here (every rank has the line; the naps before it
+         * are the channel's), for the reply `ok T_S` (exchange/cmdline.h) */
+        const double t_req = cm_wall_s();
         char *tok[16];
         int nt = 0;
         int ec = ex_serve_split(line, tok, 16, &nt) == CM_OK ? -1 : 2;
@@ -212,7 +215,8 @@ int ms_mpi_serve(MPI_Comm comm, double rtol)
             ms_model_free(cur); /* after a failure nothing goes on from a half-done batch */
             cur = NULL;
         }
-        if (out) ex_serve_reply(out, ec, ec ? cm_error_msg() : NULL);
+        if (out && !ec) ex_serve_reply_ok(out, cm_wall_s() - t_req);
+        else if (out) ex_serve_reply(out, ec, cm_error_msg());
         fflush(stdout);
         fflush(stderr);
     }

@@ -9,6 +9,7 @@
 #include "tests/testlib.h"
 #include "exchange/runpath.h"
 #include "exchange/summary.h"
+#include "exchange/cmdline.h"
 #include "coupler/cp_proc.h"
 #include "common/status.h"
 
@@ -197,7 +198,8 @@ TEST(cp_workers_mechsim_serve_reads_a_changed_batch_again)
                     "(echo 'batch %s'; while [ ! -s %s/a1.sav ]; do sleep 0.05; done; echo 'batch %s'; sleep 0.5; "
                     "printf 'restore %s/m0/mech.sav\\nsave %s/b1.sav\\n' > %s; echo 'batch %s'; sleep 0.3; "
                     "printf 'restore %s/m0/mech.sav\\nsave %s/c1.sav\\n' > %s && mv %s %s; echo 'batch %s'; sleep 0.3) | "
-                    "%s/mechsim serve 2>/dev/null", d, d, f, f, d, f, d, d, f, f, d, d, g, g, f, f, t_bin()) == 0, "[%s]", out);
+                    "%s/mechsim serve 2>/dev/null | sed 's/^ok [0-9.e+-]*$/ok/'", d, d, f, f, d, f, d, d, f, f, d, d, g, g,
+                    f, f, t_bin()) == 0, "[%s]", out);
     CHECK_MSG(!strcmp(out, "ok\nok\nok\nok\n"), "%s", out);
     /* the two first calls wrote a1 (the second from the copy), the third b1, the fourth c1 */
     CHECK_MSG(t_run(out, sizeof out, "cd %s && test -s a1.sav && test -s b1.sav && test -s c1.sav", d) == 0,
@@ -227,8 +229,9 @@ TEST(cp_workers_flowsim_serve_keys_states_by_content)
                     "(echo '--to 100 --save %s/x.h5 --defer-save'; echo 'save %s/x.h5'; echo 'save %s/x2.h5'; "
                     "echo '--to 250 --state %s/x.h5 --save %s/junk.h5'; sleep 1; cp %s/x.h5 %s/saved.h5; "
                     "cp %s/b.h5 %s/x.h5; echo '--to 300 --state %s/x.h5 --save %s/y.h5 --export %s/y_f2m.h5') | "
-                    "%s/flowsim serve %s 2> %s", d, d, d, d, d, d, d, d, d, d, d, d, t_bin(), sc, log) == 0, "%s", out);
-    CHECK_MSG(!strcmp(out, "ok\nok\nok\nok\nok\n"), "%s", out);
+                    "%s/flowsim serve %s 2> %s | sed 's/^ok [0-9.e+-]*$/ok/'", d, d, d, d, d, d, d, d, d, d, d, d, t_bin(),
+                    sc, log) == 0, "%s", out);
+    CHECK_MSG(!strcmp(out, "ok\nok\nok\nok\nok\n"), "%s", out); /* (`ok T_S` read as `ok`) */
     CHECK_MSG(t_run(out, sizeof out, "%s/exchange diff %s/ref_f2m.h5 %s/y_f2m.h5", t_bin(), d, d) == 0, "%s", out);
     CHECK_MSG(t_run(out, sizeof out, "grep -c 'from memory 1 times, read 1 times.*2 deferred saves' %s", log) == 0, "%s", out);
     CHECK_MSG(t_run(out, sizeof out, "h5diff %s/a.h5 %s/x2.h5", d, d) == 0, "%s", out);
@@ -257,7 +260,8 @@ TEST(cp_workers_accepted_state_in_memory_equals_the_files)
                     "(echo '--state - --to 100 --save %s/j0.h5'; echo '--to 100 --save %s/x.h5 --defer-save'; "
                     "echo '--to 200 --save %s/y.h5 --accept --state - --export %s/y_f2m.h5 --defer-save'; "
                     "echo 'save %s/acc.h5 --accepted'; echo '--to 200 --state - --save %s/z.h5 --export %s/z_f2m.h5'; "
-                    "echo '--to 300 --state - --save %s/j1.h5 --accept') | %s/flowsim serve %s 2>/dev/null",
+                    "echo '--to 300 --state - --save %s/j1.h5 --accept') | %s/flowsim serve %s 2>/dev/null | "
+                    "sed 's/^ok [0-9.e+-]*$/ok/'",
                     d, d, d, d, d, d, d, d, t_bin(), sc) == 0, "%s", out);
     CHECK_MSG(!strncmp(out, "error 2 ", 8) && strstr(out, "\nok\nok\nok\nok\nerror 2 ") != NULL, "%s", out);
     CHECK_MSG(t_run(out, sizeof out, "h5diff %s/a.h5 %s/acc.h5", d, d) == 0, "%s", out);
@@ -280,7 +284,8 @@ TEST(cp_workers_accepted_state_in_memory_equals_the_files)
     t_write_text(b[2], txt);
     t_write_text(b[3], "restore -\n");
     CHECK_MSG(t_run(out, sizeof out, "%s/mechsim batch %s", t_bin(), b[0]) == 0, "%s", out);
-    CHECK_MSG(t_run(out, sizeof out, "(echo 'batch %s'; echo 'batch %s'; echo 'batch %s') | %s/mechsim serve 2>/dev/null",
+    CHECK_MSG(t_run(out, sizeof out, "(echo 'batch %s'; echo 'batch %s'; echo 'batch %s') | %s/mechsim serve 2>/dev/null | "
+                    "sed 's/^ok [0-9.e+-]*$/ok/'",
                     b[3], b[1], b[2], t_bin()) == 0, "%s", out);
     CHECK_MSG(!strncmp(out, "error 2 ", 8) && strstr(out, "\nok\nok\n") != NULL, "%s", out);
     CHECK_MSG(t_run(out, sizeof out, "%s/exchange diff %s/m_ref.h5 %s/m_a.h5", t_bin(), d, d) == 0, "%s", out);
@@ -346,9 +351,17 @@ TEST(cp_workers_summary_on_the_channel)
     CHECK_MSG(sscanf(out, "summary %zu\n", &len) == 1 && len > 0, "%.200s", out);
     const char *js = strchr(out, '\n') + 1;
     CHECK(strlen(js) >= len + 3);
-    CHECK_MSG(!strcmp(js + len, "ok\n"), "after the summary: '%s'", js + len);
+    /* the reply line `ok T_S`: the worker's own time on the call, at least the summary's wall_s */
+    int code = -1;
+    const char *msg = NULL;
+    double ww = NAN;
+    char rl[256];
+    snprintf(rl, sizeof rl, "%s", js + len);
+    CHECK_MSG(ex_serve_reply_read(rl, &code, &msg, &ww) == CM_OK && code == 0, "after the summary: '%s'", js + len);
     ex_summary *sm = NULL;
     CHECK_MSG(ex_summary_parse(js, len, "the channel's summary", &sm) == CM_OK, "%s", cm_error_msg());
+    CHECK_MSG(isfinite(ww) && ww >= ex_summary_get(sm)->wall_total_s && ww < 60, "T_S %g, summary wall_s %g", ww,
+              ex_summary_get(sm)->wall_total_s);
     CHECK(ex_summary_get(sm)->is_flow);
     CHECK(ex_summary_get(sm)->newton_iterations > 0);
     ex_summary_free(sm);

@@ -180,6 +180,28 @@ TEST(ex_cmdline_mech_batch_save_reply)
     CHECK(!strncmp(msg, "did not converge at step 4", 26));
     CHECK_INT(ex_serve_reply_parse("fine", &code, &msg), CM_ERR_FORMAT);
     CHECK_INT(ex_serve_reply_parse("error x y", &code, &msg), CM_ERR_FORMAT);
+    /* `ok T_S`: the worker's time on the call, read back to the same double (17 digits) */
+    const double tw = 1.0 / 3.0 * 1e-4;
+    f = fopen(path, "w+");
+    CHECK(f != NULL);
+    if (!f) return;
+    CHECK_INT(ex_serve_reply_ok(f, tw), CM_OK);
+    CHECK_INT(ex_serve_reply_ok(f, NAN), CM_OK); /* no time: plain `ok` */
+    rewind(f);
+    CHECK(fgets(r1, sizeof r1, f) && fgets(r2, sizeof r2, f));
+    fclose(f);
+    double ww = 0;
+    CHECK_INT(ex_serve_reply_read(r1, &code, &msg, &ww), CM_OK);
+    CHECK_INT(code, 0);
+    CHECK(ww == tw);
+    CHECK(!strcmp(r2, "ok\n"));
+    CHECK_INT(ex_serve_reply_read(r2, &code, &msg, &ww), CM_OK);
+    CHECK(isnan(ww));
+    CHECK_INT(ex_serve_reply_parse(r1, &code, &msg), CM_OK); /* the plain parse takes it as ok */
+    CHECK_INT(code, 0);
+    CHECK_INT(ex_serve_reply_read("ok -1", &code, &msg, &ww), CM_ERR_FORMAT);
+    CHECK_INT(ex_serve_reply_read("ok 1e-3x", &code, &msg, &ww), CM_ERR_FORMAT);
+    CHECK_INT(ex_serve_reply_read("ok nan", &code, &msg, &ww), CM_ERR_FORMAT);
 }
 
 /* The usage text comes from the table: every option the parser knows is described, once. */

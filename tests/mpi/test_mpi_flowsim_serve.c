@@ -245,11 +245,12 @@ TEST(mpi_flowsim_serve_answers_as_the_serial_serve)
         int ec = t_run(out, sizeof out, "%s < %s/req.txt > %s/replies.txt 2> %s/log.txt", b, w, w, w);
         CHECK_MSG(ec == 0, "%s serve: exit %d\n%s", who[r], ec, out);
     }
-    /* the replies, line for line: the exit codes (the messages may name the flavour) */
+    /* the replies, line for line: the exit codes (the messages may name the flavour; a
+     * step's `ok T_S` carries the worker's own time on the call, exchange/cmdline.h) */
     char ra[2][4096];
     for (int r = 0; r < 2; r++) {
         snprintf(a, sizeof a, "%s/%s/replies.txt", d, who[r]);
-        CHECK(t_run(ra[r], sizeof ra[r], "cut -d' ' -f1-2 %s", a) == 0);
+        CHECK(t_run(ra[r], sizeof ra[r], "awk '{print ($1 == \"ok\" ? \"ok\" : $1 \" \" $2)}' %s", a) == 0);
     }
     t_info("replies (serial):\n%s", ra[0]);
     CHECK_HAS(ra[0], "error 2\nerror 2\nok\nok\nok\nerror 2\nerror 2\nerror 2\nok\nok\nok\nok\nerror 2\n");

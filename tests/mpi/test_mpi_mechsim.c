@@ -515,7 +515,8 @@ TEST(mpi_serve_answers_and_writes_as_the_serial_serve)
     for (char *a = out_ser, *b = out; *a && *b; lines++) {
         char *ea = strchr(a, '\n'), *eb = strchr(b, '\n');
         if (!ea || !eb) break;
-        CHECK(strncmp(a, b, 8) == 0);            /* ok | error C */
+        /* ok | error C (`ok T_S`: each worker's own time, exchange/cmdline.h) */
+        CHECK(!strncmp(a, "ok", 2) ? !strncmp(b, "ok", 2) : strncmp(a, b, 8) == 0);
         n_ok += !strncmp(b, "ok", 2);
         a = ea + 1;
         b = eb + 1;
@@ -596,9 +597,11 @@ TEST(mpi_serve_stale_preconditioner_across_calls_matches_serial)
         snprintf(in, sizeof in, "%s/in-%s.txt", d, who[k]);
         snprintf(text, sizeof text, "batch %s/call-a-%s.ini\nbatch %s/call-b-%s.ini\nquit\n", d, who[k], d, who[k]);
         t_write_text(in, text);
-        if (k == 0) ec = t_run(out, sizeof out, "%s/mechsim serve < %s 2>%s/ser.err", t_bin(), in, d);
-        else ec = t_run(out, sizeof out, "MECHSIM_MPI_MEM=1 %s -n 2 %s/mechsim serve%s < %s 2>%s/%s.err",
-                        mpx, mpi_bin(), how[k], in, d, who[k]);
+        /* (a reply `ok T_S` read as `ok`: T_S is the worker's time on the call, exchange/cmdline.h) */
+        if (k == 0) ec = t_run(out, sizeof out, "%s/mechsim serve < %s 2>%s/ser.err | sed 's/^ok [0-9.e+-]*$/ok/'",
+                               t_bin(), in, d);
+        else ec = t_run(out, sizeof out, "MECHSIM_MPI_MEM=1 %s -n 2 %s/mechsim serve%s < %s 2>%s/%s.err | "
+                        "sed 's/^ok [0-9.e+-]*$/ok/'", mpx, mpi_bin(), how[k], in, d, who[k]);
         CHECK_MSG(ec == 0, "%s serve: exit %d\n%s", who[k], ec, out);
         CHECK_MSG(!strncmp(out, "ok\nok\n", 6), "%s serve replies:\n%s", who[k], out);
     }
