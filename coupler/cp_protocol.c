@@ -71,6 +71,8 @@ struct cp_protocol {
     pthread_cond_t ov_cv;
     int ov_thr_up, ov_quit, ov_busy;
     int ov_set; /* the loop's thread: a job was handed over and not yet awaited */
+    int (*ov_next)(void *ctx); /* the job set, for the next worker call to hand over */
+    void *ov_next_ctx;
     int (*ov_fn)(void *ctx);
     void *ov_ctx;
     double ov_wall;
@@ -156,29 +158,47 @@ static int overlap_start(cp_protocol *pr)
     return 1;
 }
 
+/* The job set now (waited on: io), when it cannot go to the thread or no call takes it. */
+static void overlap_inline(cp_protocol *pr, cp_progress *acc)
+{
+    int (*fn)(void *) = pr->ov_next;
+    pr->ov_next = NULL;
+    if (!fn) return;
+    double t0 = cm_wall_s();
+    int rc = fn(pr->ov_next_ctx);
+    acc->w_io += cm_wall_s() - t0;
+    overlap_keep(pr, rc, rc ? cm_error_msg() : "");
+}
+
+/* The job set handed to the thread: by a worker call right after its line is sent, so that
+ * the job runs while the loop's thread waits for the worker (two of the three busy, not all
+ * three at once on a two-core machine), and on after the call if it needs to. */
+static void overlap_kick(cp_protocol *pr, cp_progress *acc)
+{
+    if (!pr->ov_next) return;
+    if (!overlap_start(pr)) { overlap_inline(pr, acc); return; }
+    pthread_mutex_lock(&pr->ov_mu);
+    pr->ov_fn = pr->ov_next;
+    pr->ov_ctx = pr->ov_next_ctx;
+    pr->ov_busy = 1;
+    pr->ov_set = 1;
+    pthread_cond_broadcast(&pr->ov_cv);
+    pthread_mutex_unlock(&pr->ov_mu);
+    pr->ov_next = NULL;
+}
+
 void cp_protocol_overlap_set(cp_protocol *pr, int (*fn)(void *ctx), void *ctx, cp_progress *acc)
 {
     overlap_join(pr, acc); /* one job at a time */
-    if (overlap_start(pr)) {
-        pthread_mutex_lock(&pr->ov_mu);
-        pr->ov_fn = fn;
-        pr->ov_ctx = ctx;
-        pr->ov_busy = 1;
-        pr->ov_set = 1;
-        pthread_cond_broadcast(&pr->ov_cv);
-        pthread_mutex_unlock(&pr->ov_mu);
-        return;
-    }
-    /* no thread to be had: the job now, waited on */
-    double t0 = cm_wall_s();
-    int rc = fn(ctx);
-    acc->w_io += cm_wall_s() - t0;
-    overlap_keep(pr, rc, rc ? cm_error_msg() : "");
+    overlap_inline(pr, acc);
+    pr->ov_next = fn;
+    pr->ov_next_ctx = ctx;
 }
 
 int cp_protocol_overlap_flush(cp_protocol *pr, cp_progress *acc)
 {
     overlap_join(pr, acc);
+    overlap_inline(pr, acc); /* set, and no call since to take it */
     int rc = pr->ov_rc;
     pr->ov_rc = CM_OK;
     if (rc) return cm_error_set_at(__FILE__, __LINE__, rc, "%s", pr->ov_msg);
@@ -391,7 +411,9 @@ static int launch(cp_protocol *pr, const ex_argv *v, const char *log, const char
         CM_TRY(ex_xblock_encode(fin, &fb, &fl));
         acc->w_other += cm_wall_s() - t0;
     }
-    int rc = wk ? cp_worker_send_frame(wk, line, fb, fl) : cp_proc_run(v->argv, log, limit, &pr->calls, &res);
+    int rc = wk ? cp_worker_send_frame(wk, line, fb, fl) : CM_OK;
+    if (wk) overlap_kick(pr, acc); /* the commit's job runs while the worker computes */
+    else rc = cp_proc_run(v->argv, log, limit, &pr->calls, &res);
     free(fb);
     if (!rc && wk) rc = cp_worker_finish(wk, limit, reply, sizeof reply, &res);
     if (rc) return rc;

@@ -181,10 +181,12 @@ int cp_protocol_save_accepted(cp_protocol *pr, long n, int k, long session, cons
 
 /* Overlap: the loop's file work that the coming calls do not read (the commit of the step
  * just accepted: coupler/cp_run.c), done on a thread of its own while the loop goes on with
- * the next step's calls (on a second core: the loop's thread mostly waits on a worker).
- * cp_protocol_overlap_set awaits a job still running, then starts fn(ctx) on the thread (or,
- * when no thread can be made, runs it at once, its wall time io in acc). fn must touch only
- * what the loop leaves alone until the flush (coupler/cp_run.c: the step's pending commit).
+ * the next step's calls. cp_protocol_overlap_set awaits a job still running and sets fn(ctx)
+ * as the next job; the next call sent to a persistent worker hands it to the thread right
+ * after its line is sent (so that it runs while the loop's thread waits for the worker), and
+ * it may run on beyond that call. When no thread can be made, or no worker call comes before
+ * the flush, it runs on the loop's thread, its wall time io in acc. fn must touch only what
+ * the loop leaves alone until the flush (coupler/cp_run.c: the step's pending commit).
  * cp_protocol_overlap_flush awaits it: the time waited is io in acc, the rest of the job's
  * wall time w_overlap (hidden, not part of the total); it returns the status of the first
  * job that failed since the last flush (its message set again; CM_OK when none) and forgets
