@@ -213,7 +213,11 @@ static int member_listed(void *vc, const char *key, cm_json_type ty, double num,
 {
     const closed_ctx *c = vc;
     char full[512];
-    snprintf(full, sizeof full, "%s%s%s", c->obj, *c->obj ? "." : "", key);
+    /* OBJ.KEY (KEY at the root), built without a format: every member of every summary */
+    size_t lo = strlen(c->obj), lk = strlen(key), at = 0;
+    if (lo + lk + 2 > sizeof full) CM_FAIL(CM_ERR_FORMAT, "%s: key %.64s... is too long", cm_json_doc_source(c->d), key);
+    if (lo) { memcpy(full, c->obj, lo); full[lo] = '.'; at = lo + 1; }
+    memcpy(full + at, key, lk + 1);
     if (find(c->t, c->n, full)) return CM_OK;
     CM_FAIL(CM_ERR_FORMAT, "%s: key %s is not in the %s summary schema (exchange/summary.c)", cm_json_doc_source(c->d),
             full, c->t == FLOW ? "flowsim" : c->t == FLOW_RUN ? "flowsim run" : "mechsim");
