@@ -260,6 +260,14 @@ int cp_worker_send_frame(cp_worker *w, const char *line, const char *frame, size
     w->summary_len = 0;
     if (w->pid <= 0) CM_TRY(worker_start(w));
     log_line(w, "== call %ld: %s\n", line, w->call);
+    if (env_names("HBSIM_CP_KILL", w->call)) {
+        /* the test hook: the worker dies before the command reaches it (awaited, not
+         * reaped), so that the call fails whatever the scheduling: a kill after the send
+         * could land after the worker's reply */
+        kill((pid_t)w->pid, SIGKILL);
+        siginfo_t si;
+        while (waitid(P_PID, (id_t)w->pid, &si, WEXITED | WNOWAIT) < 0 && errno == EINTR) {}
+    }
     /* the frame line, its bytes and the command line in one buffer: one send */
     size_t len = strlen(line);
     char head[48] = "";
@@ -278,7 +286,6 @@ int cp_worker_send_frame(cp_worker *w, const char *line, const char *frame, size
         off += (size_t)k;
     }
     free(msg);
-    if (env_names("HBSIM_CP_KILL", w->call)) kill((pid_t)w->pid, SIGKILL);
     return CM_OK;
 }
 

@@ -20,7 +20,8 @@
  * Calls are counted (in the counter the caller passes: no static state) alike for launches
  * and persistent-worker calls (cp_worker_call), so
  * HBSIM_CP_KILL and HBSIM_CP_SELFKILL name the same call whichever way it is made (a
- * worker named by HBSIM_CP_KILL is killed right after it was sent the command);
+ * worker named by HBSIM_CP_KILL is killed, and its death awaited, before the command is sent:
+ * the call fails whatever the scheduling);
  * HBSIM_CP_FAULT applies to launches only (a worker's environment is set when it starts).
  */
 #ifndef CP_PROC_H

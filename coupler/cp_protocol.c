@@ -3,6 +3,7 @@
 #include "coupler/cp_text.h"
 #include "coupler/cp_protocol.h"
 #include "coupler/cp_proc.h"
+#include "coupler/cp_jobs.h"
 #include "common/fsutil.h"
 #include "common/status.h"
 #include "exchange/cmdline.h"
@@ -63,52 +64,17 @@ struct cp_protocol {
      * the channel or as files), for cp_protocol_summary(): the accepted step's row is made
      * from them without reading and parsing the files again */
     ex_summary *sum_doc[2];
-    /* cp_protocol_overlap_set: the job thread (made at the first job, ov_thr_up), the job
-     * handed to it (ov_fn; ov_busy until it has run), its wall time and status (read after
-     * it is done, under ov_mu), and the first failed job's status since the last flush */
-    pthread_t ov_thr;
-    pthread_mutex_t ov_mu;
-    pthread_cond_t ov_cv;
-    int ov_thr_up, ov_quit, ov_busy;
-    int ov_set; /* the loop's thread: a job was handed over and not yet awaited */
-    int (*ov_next)(void *ctx); /* the job set, for the next worker call to hand over */
+    /* the job thread (coupler/cp_jobs.h): the commit set by cp_protocol_overlap_set, handed
+     * to it at the next worker call's send (ov_next), and the calls' summaries parsed there
+     * (defer_sum: persistent workers, whole steps); the first failure since the last flush */
+    cp_jobs *jobs;
+    int (*ov_next)(void *ctx);
     void *ov_next_ctx;
-    int (*ov_fn)(void *ctx);
-    void *ov_ctx;
-    double ov_wall;
-    int ov_job_rc;
-    char ov_job_msg[2048];
+    int commit_queued;   /* a commit is among the jobs since the last flush */
+    int defer_sum;
     int ov_rc;
     char ov_msg[2048];
 };
-
-/* The job thread: waits for a job, runs it (its wall time, and its message copied out of
- * this thread's status: common/status.h keeps one a thread), says it is done; until quit. */
-static void *overlap_thread(void *vp)
-{
-    cp_protocol *pr = vp;
-    pthread_mutex_lock(&pr->ov_mu);
-    for (;;) {
-        while (!pr->ov_quit && !pr->ov_fn) pthread_cond_wait(&pr->ov_cv, &pr->ov_mu);
-        if (!pr->ov_fn) break; /* quit, nothing left */
-        int (*fn)(void *) = pr->ov_fn;
-        void *ctx = pr->ov_ctx;
-        pthread_mutex_unlock(&pr->ov_mu);
-        double t0 = cm_wall_s();
-        cm_error_clear();
-        int rc = fn(ctx);
-        double w = cm_wall_s() - t0;
-        pthread_mutex_lock(&pr->ov_mu);
-        pr->ov_job_rc = rc;
-        cp_sfmt(pr->ov_job_msg, sizeof pr->ov_job_msg, "%s", rc ? cm_error_msg() : "");
-        pr->ov_wall = w;
-        pr->ov_fn = NULL;
-        pr->ov_busy = 0;
-        pthread_cond_broadcast(&pr->ov_cv);
-    }
-    pthread_mutex_unlock(&pr->ov_mu);
-    return NULL;
-}
 
 /* The first failure is the one the flush reports. */
 static void overlap_keep(cp_protocol *pr, int rc, const char *msg)
@@ -119,46 +85,7 @@ static void overlap_keep(cp_protocol *pr, int rc, const char *msg)
     }
 }
 
-/* The job handed to the thread awaited, whether it is still running or done (its wall time
- * as io or w_overlap in acc: see the header); a no-op when none was handed over. */
-static void overlap_join(cp_protocol *pr, cp_progress *acc)
-{
-    if (!pr->ov_set) return;
-    pr->ov_set = 0;
-    pthread_mutex_lock(&pr->ov_mu);
-    double t0 = cm_wall_s();
-    while (pr->ov_busy) pthread_cond_wait(&pr->ov_cv, &pr->ov_mu);
-    double waited = cm_wall_s() - t0;
-    int rc = pr->ov_job_rc;
-    char msg[sizeof pr->ov_job_msg];
-    cp_sfmt(msg, sizeof msg, "%s", pr->ov_job_msg);
-    double w = pr->ov_wall;
-    pthread_mutex_unlock(&pr->ov_mu);
-    acc->w_io += waited;
-    acc->w_overlap += fmax(w - waited, 0.0);
-    overlap_keep(pr, rc, msg);
-}
-
-/* The thread made (signals blocked in it: the loop's thread takes them as before); 0 when
- * it cannot be. */
-static int overlap_start(cp_protocol *pr)
-{
-    if (pr->ov_thr_up) return 1;
-    if (pthread_mutex_init(&pr->ov_mu, NULL)) return 0;
-    if (pthread_cond_init(&pr->ov_cv, NULL)) { pthread_mutex_destroy(&pr->ov_mu); return 0; }
-    sigset_t all, old;
-    sigfillset(&all);
-    int ok = pthread_sigmask(SIG_BLOCK, &all, &old) == 0;
-    if (ok) {
-        ok = pthread_create(&pr->ov_thr, NULL, overlap_thread, pr) == 0;
-        pthread_sigmask(SIG_SETMASK, &old, NULL);
-    }
-    if (!ok) { pthread_cond_destroy(&pr->ov_cv); pthread_mutex_destroy(&pr->ov_mu); return 0; }
-    pr->ov_thr_up = 1;
-    return 1;
-}
-
-/* The job set now (waited on: io), when it cannot go to the thread or no call takes it. */
+/* The commit set runs now (waited on: io), when no call takes it before the flush. */
 static void overlap_inline(cp_protocol *pr, cp_progress *acc)
 {
     int (*fn)(void *) = pr->ov_next;
@@ -170,26 +97,62 @@ static void overlap_inline(cp_protocol *pr, cp_progress *acc)
     overlap_keep(pr, rc, rc ? cm_error_msg() : "");
 }
 
-/* The job set handed to the thread: by a worker call right after its line is sent, so that
- * the job runs while the loop's thread waits for the worker (two of the three busy, not all
- * three at once on a two-core machine), and on after the call if it needs to. */
+typedef struct { int (*fn)(void *); void *ctx; } commit_job;
+static int run_commit(void *vc, cp_jobs_tally *out)
+{
+    (void)out;
+    commit_job c = *(commit_job *)vc;
+    free(vc);
+    return c.fn(c.ctx);
+}
+
+/* The commit set handed to the job thread: by a worker call right after its line is sent,
+ * so that it runs while the loop's thread waits for the worker (two of the three busy, not
+ * all three at once on a two-core machine), and on after the call if it needs to. */
 static void overlap_kick(cp_protocol *pr, cp_progress *acc)
 {
     if (!pr->ov_next) return;
-    if (!overlap_start(pr)) { overlap_inline(pr, acc); return; }
-    pthread_mutex_lock(&pr->ov_mu);
-    pr->ov_fn = pr->ov_next;
-    pr->ov_ctx = pr->ov_next_ctx;
-    pr->ov_busy = 1;
-    pr->ov_set = 1;
-    pthread_cond_broadcast(&pr->ov_cv);
-    pthread_mutex_unlock(&pr->ov_mu);
+    commit_job *c = malloc(sizeof *c);
+    if (!c) { overlap_inline(pr, acc); return; }
+    *c = (commit_job){pr->ov_next, pr->ov_next_ctx};
     pr->ov_next = NULL;
+    pr->commit_queued = 1;
+    cp_jobs_add(pr->jobs, 0, run_commit, c);
+}
+
+/* Every job queued done: the waited time is io as far as the commit's wall goes (the commit
+ * is the first job queued, the summaries behind it), the rest other; what the jobs took
+ * beyond it is hidden (w_overlap, w_overlap_other: not part of the total); the calls'
+ * figures the summaries gave are added to acc. */
+static void jobs_join(cp_protocol *pr, cp_progress *acc)
+{
+    if (!cp_jobs_pending(pr->jobs)) return;
+    double waited, wall[2];
+    cp_jobs_tally t;
+    memset(&t, 0, sizeof t);
+    for (int q = 0; q < 5; q++) t.bal[q] = -1;
+    char msg[2048];
+    int rc = cp_jobs_wait(pr->jobs, &waited, wall, &t, msg, sizeof msg);
+    double wio = pr->commit_queued ? fmin(waited, wall[0]) : 0.0;
+    pr->commit_queued = 0;
+    acc->w_io += wio;
+    acc->w_other += waited - wio;
+    acc->w_overlap += fmax(wall[0] - wio, 0.0);
+    acc->w_overlap_other += fmax(wall[1] - (waited - wio), 0.0);
+    acc->w_flow += t.w_flow;
+    acc->w_mech += t.w_mech;
+    acc->w_io += t.w_io;
+    acc->w_other += t.w_other;
+    acc->w_spawn += t.w_spawn;
+    acc->newton += t.newton;
+    acc->flow_substeps += t.flow_substeps;
+    for (int q = 0; q < 5; q++) acc->bal[q] = fmax(acc->bal[q], t.bal[q]);
+    overlap_keep(pr, rc, msg);
 }
 
 void cp_protocol_overlap_set(cp_protocol *pr, int (*fn)(void *ctx), void *ctx, cp_progress *acc)
 {
-    overlap_join(pr, acc); /* one job at a time */
+    jobs_join(pr, acc); /* one commit at a time */
     overlap_inline(pr, acc);
     pr->ov_next = fn;
     pr->ov_next_ctx = ctx;
@@ -197,7 +160,7 @@ void cp_protocol_overlap_set(cp_protocol *pr, int (*fn)(void *ctx), void *ctx, c
 
 int cp_protocol_overlap_flush(cp_protocol *pr, cp_progress *acc)
 {
-    overlap_join(pr, acc);
+    jobs_join(pr, acc);
     overlap_inline(pr, acc); /* set, and no call since to take it */
     int rc = pr->ov_rc;
     pr->ov_rc = CM_OK;
@@ -228,12 +191,16 @@ int cp_protocol_create(const cp_config *c, const char *run, const char *scene, c
      * granularity = newton (an iterate file per call) and state_files = every_step keep the
      * files of every step */
     pr->mem = pr->defer_save && !c->newton_granular && !c->state_every_step;
-    int rc = CM_OK;
-    if (access(pr->flowsim, X_OK) != 0)
+    /* an iteration call's summary is parsed and checked on the job thread, off the loop's
+     * path: the loop reads nothing in it before the step's end (granularity = newton reads
+     * flowsim's `converged` at once) */
+    pr->defer_sum = c->workers == CP_WORKERS_PERSISTENT && !c->newton_granular;
+    int rc = cp_jobs_create(&pr->jobs);
+    if (!rc && access(pr->flowsim, X_OK) != 0)
         rc = cm_error_set_at(__FILE__, __LINE__, CM_ERR_IO, "program %s not found (or not executable)", pr->flowsim);
     else if (access(pr->mechsim, X_OK) != 0)
         rc = cm_error_set_at(__FILE__, __LINE__, CM_ERR_IO, "program %s not found (or not executable)", pr->mechsim);
-    if (rc) { free(pr); return rc; }
+    if (rc) { cp_jobs_free(pr->jobs); free(pr); return rc; }
     *out = pr;
     return CM_OK;
 }
@@ -241,15 +208,7 @@ int cp_protocol_create(const cp_config *c, const char *run, const char *scene, c
 void cp_protocol_free(cp_protocol *pr)
 {
     if (!pr) return;
-    if (pr->ov_thr_up) { /* a job never outlives its protocol: the thread ends after it */
-        pthread_mutex_lock(&pr->ov_mu);
-        pr->ov_quit = 1;
-        pthread_cond_broadcast(&pr->ov_cv);
-        pthread_mutex_unlock(&pr->ov_mu);
-        pthread_join(pr->ov_thr, NULL);
-        pthread_cond_destroy(&pr->ov_cv);
-        pthread_mutex_destroy(&pr->ov_mu);
-    }
+    cp_jobs_free(pr->jobs); /* a job never outlives its protocol: what is queued runs first */
     if (pr->workers_up) { cp_worker_free(&pr->wf); cp_worker_free(&pr->wm); }
     free(pr->sum_text[0]);
     free(pr->sum_text[1]);
@@ -388,6 +347,93 @@ static void worker_tail(const char *log, char *buf, size_t n)
     if (!buf[0]) last_lines(raw, buf, n);
 }
 
+/* A call's figures from its summary sm (exchange/summary.h) into ci. */
+static void call_figures(const ex_summary *sm, cp_call_info *ci)
+{
+    const ex_summary_values *sv = ex_summary_get(sm);
+    double w = isfinite(sv->wall_total_s) ? sv->wall_total_s : 0.0;
+    ci->wall_child = w;
+    ci->wall_compute = fmin(w, isfinite(sv->wall_compute_s) ? sv->wall_compute_s : w);
+    ci->wall_io = isfinite(sv->wall_io_s) ? fmin(fmax(sv->wall_io_s, 0.0), w - ci->wall_compute) : w - ci->wall_compute;
+    ci->newton = sv->newton_iterations > 0 ? (double)sv->newton_iterations : 0;
+    ci->substeps = sv->is_flow && sv->steps > 0 ? (double)sv->steps : 0; /* flowsim's time steps */
+    /* the balances of the equations solved; an equation not solved reads as 0 (water,
+     * methane, energy) or -1 (hydrate, salt: left out of the run's summary) */
+    for (int q = 0; q < 5; q++) ci->bal[q] = isfinite(sv->balance_rel[q]) ? sv->balance_rel[q] : q < 3 ? 0 : -1;
+    ci->flow_converged = sv->converged;
+}
+
+/* The round trip rt of a call whose worker replied `ok T_S` (ww; NaN: none) split: the
+ * worker's own time on it (the line parsed, the frame decoded, the call, the summary and the
+ * frame built) beyond the summary's wall w is in memory, other; the rest is the channel,
+ * spawn (without T_S, all but w). */
+static void round_trip(double rt, double ww, double w, double *other, double *spawn)
+{
+    double own = isfinite(ww) && ww >= w ? fmin(ww, rt) : w;
+    *other += own - w;
+    *spawn += fmax(rt - own, 0.0);
+}
+
+/* An iteration call's summary from the channel, parsed and checked on the job thread
+ * (pr->defer_sum): kept as launch keeps it (sum_doc, sum_text: the loop reads them after
+ * the flush), its figures added to the jobs' tally as the call's caller adds them. */
+typedef struct {
+    cp_protocol *pr;
+    char *text;
+    size_t len;
+    int keep;            /* 0 a flow call's, 1 a mechanics call's */
+    double rt, ww;       /* the round trip, the worker's T_S */
+    char src[160], who[32], log[CP_PATHN];
+} sum_job;
+
+static int run_summary(void *vj, cp_jobs_tally *t)
+{
+    sum_job *j = vj;
+    cp_protocol *pr = j->pr;
+    ex_summary *sm = NULL;
+    int rc = ex_summary_parse(j->text, j->len, j->src, &sm);
+    if (rc) {
+        cm_error_prefix("%s (log %s)", j->who, j->log);
+        free(j->text);
+        free(j);
+        return rc;
+    }
+    cp_call_info ci;
+    memset(&ci, 0, sizeof ci);
+    call_figures(sm, &ci);
+    if (j->keep == 0) {
+        t->w_flow += ci.wall_compute;
+        t->newton += (long)ci.newton;
+        t->flow_substeps += (long)ci.substeps;
+        for (int q = 0; q < 5; q++) t->bal[q] = fmax(t->bal[q], ci.bal[q]);
+    } else t->w_mech += ci.wall_compute;
+    t->w_io += ci.wall_io;
+    t->w_other += fmax(ci.wall_child - ci.wall_compute - ci.wall_io, 0.0);
+    round_trip(j->rt, j->ww, ci.wall_child, &t->w_other, &t->w_spawn);
+    ex_summary_free(pr->sum_doc[j->keep]);
+    pr->sum_doc[j->keep] = sm;
+    free(pr->sum_text[j->keep]);
+    pr->sum_text[j->keep] = j->text;
+    pr->sum_len[j->keep] = j->len;
+    free(j);
+    return CM_OK;
+}
+
+/* The block a worker's reply carried, decoded and checked (in memory: other). */
+static int take_frame(cp_worker *wk, const char *what, const char *who, const char *log, ex_xblock **fout,
+                      cp_progress *acc)
+{
+    double t0 = cm_wall_s();
+    size_t n = 0;
+    char *f = cp_worker_take_frame(wk, &n);
+    int rc = f ? ex_xblock_decode(f, n, what, fout)
+               : cm_error_set_at(__FILE__, __LINE__, CM_ERR_FORMAT, "%s: %s replied ok without its frame (log %s)", what,
+                                 who, log);
+    free(f);
+    acc->w_other += cm_wall_s() - t0;
+    return rc;
+}
+
 /* Launch (a process, or a line to the worker); on failure set a message with the child's
  * last words and its log; on success read its summary sum_json into ci. */
 /* fin (may be NULL): a block sent as a frame before the line; fout (may be NULL): the block
@@ -455,6 +501,18 @@ static int launch(cp_protocol *pr, const ex_argv *v, const char *log, const char
         if (!st) return cm_error_set_at(__FILE__, __LINE__, CM_ERR_IO, "%s replied ok without its summary (log %s)", who, log);
         char src[160];
         cp_sfmt(src, sizeof src, "%s's summary of call %ld", who, wk->call);
+        sum_job *sj = pr->defer_sum && keep >= 0 ? malloc(sizeof *sj) : NULL;
+        if (sj) { /* parsed and accounted on the job thread (the caller skips its accounting) */
+            *sj = (sum_job){pr, st, sl, keep, res.wall_s, res.worker_wall_s, "", "", ""};
+            cp_sfmt(sj->src, sizeof sj->src, "%s", src);
+            cp_sfmt(sj->who, sizeof sj->who, "%s", who);
+            cp_sfmt(sj->log, sizeof sj->log, "%s", log);
+            cp_jobs_add(pr->jobs, 1, run_summary, sj);
+            ci->deferred = 1;
+            ci->flow_converged = 1; /* whole steps (pr->defer_sum) */
+            acc->w_other += cm_wall_s() - t_sum;
+            return fout ? take_frame(wk, what, who, log, fout, acc) : CM_OK;
+        }
         rc = ex_summary_parse(st, sl, src, &sm);
         if (!rc && keep >= 0) {
             free(pr->sum_text[keep]);
@@ -473,39 +531,14 @@ static int launch(cp_protocol *pr, const ex_argv *v, const char *log, const char
         cm_error_prefix("%s (log %s)", who, log);
         return rc;
     }
-    const ex_summary_values *sv = ex_summary_get(sm);
-    double w = isfinite(sv->wall_total_s) ? sv->wall_total_s : 0.0;
-    ci->wall_child = w;
-    ci->wall_compute = fmin(w, isfinite(sv->wall_compute_s) ? sv->wall_compute_s : w);
-    ci->wall_io = isfinite(sv->wall_io_s) ? fmin(fmax(sv->wall_io_s, 0.0), w - ci->wall_compute) : w - ci->wall_compute;
-    ci->newton = sv->newton_iterations > 0 ? (double)sv->newton_iterations : 0;
-    ci->substeps = sv->is_flow && sv->steps > 0 ? (double)sv->steps : 0; /* flowsim's time steps */
-    /* the balances of the equations solved; an equation not solved reads as 0 (water,
-     * methane, energy) or -1 (hydrate, salt: left out of the run's summary) */
-    for (int q = 0; q < 5; q++) ci->bal[q] = isfinite(sv->balance_rel[q]) ? sv->balance_rel[q] : q < 3 ? 0 : -1;
-    ci->flow_converged = sv->converged;
+    call_figures(sm, ci);
+    double w = ci->wall_child;
     if (keep >= 0) { /* kept for cp_protocol_summary() */
         ex_summary_free(pr->sum_doc[keep]);
         pr->sum_doc[keep] = sm;
     } else ex_summary_free(sm);
-    /* the round trip: the worker's own time on the call (its `ok T_S`: the line parsed, the
-     * frame decoded, the call, the summary and the frame built; in memory, other beyond the
-     * summary's wall), then the channel (spawn); without T_S all but the summary's wall is spawn */
-    double ww = isfinite(res.worker_wall_s) && res.worker_wall_s >= w ? fmin(res.worker_wall_s, res.wall_s) : w;
-    acc->w_other += ww - w;
-    acc->w_spawn += fmax(res.wall_s - ww, 0.0);
-    if (fout) {
-        double t0 = cm_wall_s();
-        size_t n = 0;
-        char *f = cp_worker_take_frame(wk, &n);
-        rc = f ? ex_xblock_decode(f, n, what, fout)
-               : cm_error_set_at(__FILE__, __LINE__, CM_ERR_FORMAT, "%s: %s replied ok without its frame (log %s)", what,
-                                 who, log);
-        free(f);
-        acc->w_other += cm_wall_s() - t0; /* in memory */
-        return rc;
-    }
-    return CM_OK;
+    round_trip(res.wall_s, res.worker_wall_s, w, &acc->w_other, &acc->w_spawn);
+    return fout ? take_frame(wk, what, who, log, fout, acc) : CM_OK;
 }
 
 /* A call's wall time outside its compute: its file work io, the rest other (cp_call_info). */
@@ -582,6 +615,7 @@ int cp_protocol_flow(cp_protocol *pr, const cp_flow_call *fc, cp_progress *acc)
     CM_TRY(lrc);
     pr->flow_kept = a.defer_save && pr->via_worker && !c->newton_granular;
     pr->flow_converged = ci.flow_converged;
+    if (ci.deferred) return CM_OK; /* its figures come with its summary, on the job thread */
     acc->w_flow += ci.wall_compute;
     child_walls(acc, &ci);
     acc->newton += (long)ci.newton;
@@ -735,8 +769,10 @@ int cp_protocol_mech(cp_protocol *pr, const cp_mech_call *mc, cp_progress *acc, 
         if (!rc) rc = lrc;
     }
     if (rc) return rc;
-    acc->w_mech += ci.wall_compute;
-    child_walls(acc, &ci);
+    if (!ci.deferred) { /* else its figures come with its summary, on the job thread */
+        acc->w_mech += ci.wall_compute;
+        child_walls(acc, &ci);
+    }
     if (ci_out) *ci_out = ci;
     if (summary) cp_sfmt(summary, nsum, "%s", js);
     return CM_OK;

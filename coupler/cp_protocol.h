@@ -45,6 +45,8 @@ typedef struct {
                              wall_s.io; a summary without it: all of wall_child - wall_compute) */
     double bal[5];        /* water, methane, energy, hydrate (kinetic), salt; -1: not solved */
     int flow_converged;   /* flowsim step --newton: the step met its tolerances (a whole solve always does) */
+    int deferred;         /* the summary goes to the job thread (cp_protocol_overlap_flush): the figures
+                             above are unset, and the job adds them to the run's record */
 } cp_call_info;
 
 /* The programs bin_dir/flowsim and bin_dir/mechsim must be executable (CM_ERR_IO naming

@@ -373,6 +373,7 @@ static int record_write(cp_rundir *d, const cp_progress *p, int checkpoint)
     cm_json_num(j, "io", p->w_io);
     cm_json_num(j, "spawn", p->w_spawn);
     cm_json_num(j, "io_overlapped", p->w_overlap);
+    cm_json_num(j, "other_overlapped", p->w_overlap_other);
     cm_json_num(j, "other", p->w_other);
     cm_json_end_object(j);
     cp_progress_put_balance(j, p);
@@ -553,6 +554,7 @@ static int read_record(cp_rundir *d, const char *name, cp_progress *p)
     p->w_io = dnum(j, "wall_s.io", 0);
     p->w_spawn = dnum(j, "wall_s.spawn", 0);
     p->w_overlap = dnum(j, "wall_s.io_overlapped", 0); /* absent before it was recorded */
+    p->w_overlap_other = dnum(j, "wall_s.other_overlapped", 0);
     p->w_other = dnum(j, "wall_s.other", 0);          /* likewise (in io before) */
     p->bal[0] = dnum(j, "balance_rel.water", 0);
     p->bal[1] = dnum(j, "balance_rel.methane", 0);
@@ -950,6 +952,7 @@ void cp_rundir_back_to_commit(cp_rundir *d, cp_progress *p, int quiet)
     p->w_io = cur.w_io;
     p->w_spawn = cur.w_spawn;
     p->w_overlap = cur.w_overlap;
+    p->w_overlap_other = cur.w_overlap_other;
     p->w_other = cur.w_other;
     p->sessions = cur.sessions;
     cp_sfmt(p->status, sizeof p->status, "%s", cur.status);

@@ -68,7 +68,8 @@ typedef struct {
     char flow_state[256], mech_sav[256], m2f[256];
     long n_steps, newton, coupling_iter, dt_cuts, flow_calls, mech_calls, retries, flow_substeps;
     double w_flow, w_mech, w_io, w_spawn, w_total;
-    double w_overlap;     /* the loop's file work done while a worker computed (not in w_io) */
+    double w_overlap;     /* the loop's file work done on its job thread, not waited on (not in w_io) */
+    double w_overlap_other; /* the calls' summaries parsed and checked there, not waited on (not in w_other) */
     double w_other;       /* neither compute nor files nor the channel: the children's set-up and summary
                              and block encoding, the coupler's block encoding, decoding and checks and its
                              summary parsing (cp_protocol.c); before session 10 part of w_io */

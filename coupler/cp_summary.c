@@ -17,6 +17,7 @@ static void put_wall(cm_json *j, const cp_summary_in *in)
     cm_json_num(j, "io", p->w_io);
     cm_json_num(j, "spawn", p->w_spawn);
     cm_json_num(j, "io_overlapped", p->w_overlap);
+    cm_json_num(j, "other_overlapped", p->w_overlap_other);
     cm_json_num(j, "other", p->w_other);
     cm_json_str(j, "split", "flow: flowsim's Newton iterations; mech: mechsim's solves; io: file reads and writes "
                 "waited on: the coupler's (exchange files read and validated, batch files, history, progress, "

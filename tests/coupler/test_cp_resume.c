@@ -480,7 +480,7 @@ TEST(cp_kill_between_checkpoints_resumes_from_the_last_one)
     same_history(clean, k, "resumed from the checkpoint of step 2");
 }
 
-/* A worker killed (HBSIM_CP_KILL: SIGKILL right after a call was sent) takes the accepted
+/* A worker killed (HBSIM_CP_KILL: SIGKILL before a call is sent) takes the accepted
  * state it held in memory with it: the coupler goes back to the last checkpoint, as
  * `coupler resume` does from the folder, with new workers, saying so, and the run ends as
  * the uninterrupted one (history.csv byte-identical); a kill in a step that starts from a
