@@ -123,6 +123,85 @@ void cm_json_end_object(cm_json *j) { close_(j, "}"); }
 void cm_json_begin_array(cm_json *j, const char *key) { open_(j, key, "["); }
 void cm_json_end_array(cm_json *j) { close_(j, "]"); }
 
+/* What "%.*g" prints for a positive value whose p significant digits (correctly rounded)
+ * are dig[0..p-1] and whose decimal exponent is x (d.dd..d x 10^x), the sign given by neg:
+ * C11 7.21.6.1's %g, style e when x < -4 or x >= p, else style f with p - 1 - x decimals;
+ * trailing zeros removed, and the point when no decimals remain; at least two exponent
+ * digits. b holds 32 characters or more; the length is returned. */
+static int g_text(char *b, int neg, const char *dig, int p, int x)
+{
+    int q = p, n = 0;
+    while (q > 1 && dig[q - 1] == '0') q--;
+    if (neg) b[n++] = '-';
+    if (x < -4 || x >= p) {
+        b[n++] = dig[0];
+        if (q > 1) { b[n++] = '.'; memcpy(b + n, dig + 1, (size_t)(q - 1)); n += q - 1; }
+        b[n++] = 'e';
+        b[n++] = x < 0 ? '-' : '+';
+        int ax = x < 0 ? -x : x;
+        if (ax >= 100) b[n++] = (char)('0' + ax / 100);
+        b[n++] = (char)('0' + ax / 10 % 10);
+        b[n++] = (char)('0' + ax % 10);
+    } else if (x >= 0) {
+        memcpy(b + n, dig, (size_t)x + 1);
+        n += x + 1;
+        if (q > x + 1) { b[n++] = '.'; memcpy(b + n, dig + x + 1, (size_t)(q - x - 1)); n += q - x - 1; }
+    } else {
+        b[n++] = '0';
+        b[n++] = '.';
+        for (int k = 0; k < -x - 1; k++) b[n++] = '0';
+        memcpy(b + n, dig, (size_t)q);
+        n += q;
+    }
+    b[n] = '\0';
+    return n;
+}
+
+/* The p-digit candidate ("%.*g", p = 15 or 16) from the 17 digits d17 and exponent x of a
+ * value v (neg: v < 0), at b; its length. Rounding the 17 digits again gives what a direct
+ * conversion gives unless the digits dropped are exactly half a unit of the kept last place
+ * ("50" for 15, "5" for 16): the 17 digits may then have been rounded up or down to that
+ * half, so that candidate is converted directly. */
+static int candidate(char *b, size_t cap, double v, int neg, const char *d17, int x, int p)
+{
+    if (p == 15 ? d17[15] == '5' && d17[16] == '0' : d17[16] == '5') return snprintf(b, cap, "%.*g", p, v);
+    char dig[17];
+    memcpy(dig, d17, (size_t)p);
+    if (d17[p] >= '5') { /* round up, carrying */
+        int k = p - 1;
+        while (k >= 0 && dig[k] == '9') dig[k--] = '0';
+        if (k >= 0) dig[k]++;
+        else { dig[0] = '1'; x++; }   /* 9.99..9 -> 10.0..0: one decade up */
+    }
+    return g_text(b, neg, dig, p, x);
+}
+
+/* The text "%.*g" with the fewest of 15, 16 or 17 significant digits that strtod reads back
+ * as v (17 always do, IEEE 754 binary64) for a finite v other than 0, from one conversion to
+ * 17 digits ("%.16e", correctly rounded by glibc's printf) and candidates rounded from its
+ * digits, each checked by strtod (so the text round-trips by construction). 16 digits are
+ * tried first: if the 15 digit text reads back, the 16 digit one, at least as close to v
+ * (the nearest 16 digit decimal), reads back too; so when 16 fail, 17 it is, without trying
+ * 15. The result is the text of the search "%.15g", "%.16g", "%.17g" it replaces
+ * (tests/common/test_json.c); one conversion and one or two strtod calls instead of up to
+ * three of each (callgrind: ~7.7k instructions a number before). */
+static int num_text(char *b, size_t cap, double v)
+{
+    char e[40], b16[40];
+    int neg = v < 0;
+    snprintf(e, sizeof e, "%.16e", neg ? -v : v);   /* d.dddddddddddddddde[+-]X.. */
+    char d17[17];
+    d17[0] = e[0];
+    memcpy(d17 + 1, e + 2, 16);
+    int x = atoi(e + 19);
+    int n16 = candidate(b16, sizeof b16, v, neg, d17, x, 16);
+    if (strtod(b16, NULL) != v) return g_text(b, neg, d17, 17, x);
+    int n = candidate(b, cap, v, neg, d17, x, 15);
+    if (!strcmp(b, b16) || strtod(b, NULL) == v) return n;   /* the same text: the 16th digit a 0 */
+    memcpy(b, b16, (size_t)n16 + 1);
+    return n16;
+}
+
 /* Round-trip exact: the fewest of 15, 16 or 17 significant digits that strtod reads back as
  * the same double (17 always do, IEEE 754 binary64), so a value written and read again (the
  * coupler's progress.json: time_s, dt_next_s) continues exactly, and short values stay short. */
@@ -139,10 +218,7 @@ void cm_json_num(cm_json *j, const char *key, double v)
          * prints for it, without the round trip's search */
         n = snprintf(b, sizeof b, "%.0f", v);
     } else {
-        for (int digits = 15; digits <= 17; digits++) {
-            n = snprintf(b, sizeof b, "%.*g", digits, v);
-            if (strtod(b, NULL) == v) break;
-        }
+        n = num_text(b, sizeof b, v);
     }
     put_raw(j, b, n > 0 ? (size_t)n : 0);
 }

@@ -144,3 +144,81 @@ TEST(json_reader_reads_the_writer_exactly)
     CHECK_INT(cm_json_parse(dup, strlen(dup), "dup.json", &d), CM_ERR_FORMAT);
     CHECK_INT(cm_json_load("/nonexistent/x.json", &d), CM_ERR_IO);
 }
+
+/* The writer's number text against an independent oracle, the search it replaced: the first
+ * of "%.15g", "%.16g", "%.17g" that strtod reads back as the value (C11 7.21.6.1 and glibc's
+ * correctly rounded conversions). Over random bit patterns (every exponent: subnormals,
+ * huge values), powers of ten, whole numbers beyond 10^15, values whose 17 digits end in
+ * exactly half a unit of the 15th or 16th place (where rounding the 17 digits again could
+ * differ from a direct conversion), negative zero and the extremes: the same text (so never
+ * more than 17 significant digits, and never longer than %.17g's except where %g's style
+ * turns exponential at fewer digits, 1e15 <= |v| < 1e17), read back bit for bit, and the
+ * whole array is JSON. */
+static int oracle_text(char *b, size_t cap, double v)
+{
+    int n = 0;
+    for (int p = 15; p <= 17; p++) {
+        n = snprintf(b, cap, "%.*g", p, v);
+        if (strtod(b, NULL) == v) break;
+    }
+    return n;
+}
+
+TEST(json_number_text_matches_the_digit_search)
+{
+    enum { NR = 60000 };
+    static double v[NR + 2000];
+    int n = 0;
+    unsigned long long s = 0x9E3779B97F4A7C15ULL;
+    while (n < NR) { /* random bit patterns: every exponent and sign, NaN/inf skipped */
+        s ^= s << 13; s ^= s >> 7; s ^= s << 17;
+        double d;
+        memcpy(&d, &s, sizeof d);
+        if (isfinite(d)) v[n++] = d;
+    }
+    for (int e = -323; e <= 308; e++) { /* powers of ten, both signs */
+        char t[32];
+        snprintf(t, sizeof t, "1e%d", e);
+        v[n++] = strtod(t, NULL) * (e % 2 ? -1 : 1);
+    }
+    const double fixed[] = {-0.0, 0.0, 1e308, -1e308, 1.7976931348623157e308, 4.9406564584124654e-324,
+                            2.2250738585072014e-308, 2.2250738585072009e-308, 1e15, 1e15 + 1, 9007199254740993.0,
+                            123456789012345678.0, 1e21, 1e22, 0.1, 0.5, 1.0 / 3.0, 9.9999999999999995e-5,
+                            0.0001, 99999999999999.99, 999999999999999.9, 0.30000000000000004};
+    for (size_t i = 0; i < sizeof fixed / sizeof fixed[0]; i++) v[n++] = fixed[i];
+    int halves = 0; /* 17 digits ending in "50" (15 digits) or "5" (16): the direct-conversion cases */
+    for (int i = 0; i < n; i++) {
+        char e[40];
+        snprintf(e, sizeof e, "%.16e", fabs(v[i]));
+        if ((e[16] == '5' && e[17] == '0') || e[17] == '5') halves++;
+    }
+    CHECK_MSG(halves > 100, "only %d values exercise the half-unit case", halves);
+    cm_json *j = NULL;
+    CHECK_INT(cm_json_create(&j), CM_OK);
+    cm_json_begin_array(j, NULL);
+    for (int i = 0; i < n; i++) cm_json_num(j, NULL, v[i]);
+    cm_json_end_array(j);
+    const char *text = cm_json_text(j), *t = text + 1;
+    int bad = 0;
+    for (int i = 0; i < n; i++) {
+        while (*t == '\n' || *t == ' ') t++;
+        const char *end = strpbrk(t, ",\n");
+        size_t len = end ? (size_t)(end - t) : strlen(t);
+        char got[64] = "", want[64], w17[64];
+        if (len < sizeof got) { memcpy(got, t, len); got[len] = 0; }
+        if (v[i] == 0 && signbit(v[i])) snprintf(want, sizeof want, "-0.0"); /* a real, not the integer 0 */
+        else oracle_text(want, sizeof want, v[i]);
+        int l17 = snprintf(w17, sizeof w17, "%.17g", v[i]);
+        double back = strtod(got, NULL);
+        int ok = !strcmp(got, want) && back == v[i] && signbit(back) == signbit(v[i]) &&
+                 ((int)len <= l17 || (fabs(v[i]) >= 1e15 && fabs(v[i]) < 1e17) || !strcmp(got, "-0.0"));
+        if (!ok && bad++ < 5)
+            t_fail(__FILE__, __LINE__, "value %d (%a): wrote '%s', the search gives '%s' (%%.17g '%s')", i, v[i], got, want, w17);
+        t = end ? end + 1 : t + len;
+    }
+    CHECK_INT(bad, 0);
+    cm_json_doc *d = NULL;
+    CHECK_MSG(cm_json_parse(text, strlen(text), "numbers", &d) == CM_OK, "%s", cm_error_msg());
+    cm_json_doc_free(d);
+    cm_json_free(j);
+}
