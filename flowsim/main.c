@@ -791,8 +791,12 @@ static int cmd_serve(fs_model *m, cm_fault *fault)
     FILE *out = fd >= 0 ? fdopen(fd, "w") : NULL;
     if (!out || dup2(2, 1) < 0) { fprintf(stderr, "flowsim serve: cannot set up the reply channel\n"); return 1; }
     /* a reply (summary, frame, line) leaves in one write at the flush, not in 4 kB pieces
-     * (a socket's default stdio buffer), each a wake-up of the coupler */
-    setvbuf(out, NULL, _IOFBF, 1 << 16);
+     * (a socket's default stdio buffer), each a wake-up of the coupler. The buffer is given:
+     * glibc's setvbuf with a NULL buffer keeps the default size (st_blksize, 4096 on a
+     * socket) whatever size is asked (strace: a mechsim reply in two write()s) */
+    const size_t obuf_len = (size_t)1 << 16;
+    char *obuf = malloc(obuf_len);
+    if (obuf) setvbuf(out, obuf, _IOFBF, obuf_len);
     serve_cache sc;
     memset(&sc, 0, sizeof sc);
     const char *ew = getenv("HBSIM_FLOW_WARM");
@@ -826,6 +830,7 @@ static int cmd_serve(fs_model *m, cm_fault *fault)
         fflush(out);
     }
     fclose(out);
+    free(obuf); /* after the fclose that flushed it */
     free(frame);
     fprintf(stderr, "flowsim serve: start states from memory %ld times, read %ld times; %ld simulations made, reused %ld times; %ld deferred saves\n",
             sc.hits, sc.misses, sc.made, sc.reused, sc.saves);

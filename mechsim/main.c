@@ -228,11 +228,15 @@ static int cmd_serve(int argc, char **argv)
     FILE *out = fd >= 0 ? fdopen(fd, "w") : NULL;
     if (!out || dup2(2, 1) < 0) { fprintf(stderr, "mechsim serve: cannot set up the reply channel\n"); return 1; }
     /* a reply (summary, frame, line) leaves in one write at the flush, not in 4 kB pieces
-     * (a socket's default stdio buffer), each a wake-up of the coupler */
-    setvbuf(out, NULL, _IOFBF, 1 << 16);
+     * (a socket's default stdio buffer), each a wake-up of the coupler. The buffer is given:
+     * glibc's setvbuf with a NULL buffer keeps the default size (st_blksize, 4096 on a
+     * socket) whatever size is asked (strace: a mechsim reply in two write()s) */
+    const size_t obuf_len = (size_t)1 << 16;
+    char *obuf = malloc(obuf_len);
+    if (obuf) setvbuf(out, obuf, _IOFBF, obuf_len);
     ms_session *ss = NULL;   /* the restore cache and the solver workspace of every batch */
     cm_fault *fault = cm_fault_from_env(); /* HBSIM_FAULT, read once (common/fault.h) */
-    if (ms_session_create(1, &ss) != CM_OK) { fclose(out); return fail(CM_ERR_NOMEM, "serve"); }
+    if (ms_session_create(1, &ss) != CM_OK) { fclose(out); free(obuf); return fail(CM_ERR_NOMEM, "serve"); }
     ms_session_set_serving(ss, 1);
     ms_model *cur = NULL; /* the model the last batch left */
     char *frame = NULL;   /* the last frame received, for the next line only */
@@ -286,6 +290,7 @@ static int cmd_serve(int argc, char **argv)
         fflush(stderr);
     }
     fclose(out);
+    free(obuf); /* after the fclose that flushed it */
     free(frame);
     ms_model_free(cur);
     ms_session_free(ss);
