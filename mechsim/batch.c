@@ -355,13 +355,13 @@ static int exec(ms_session *ss, const char *file, const command *c, ms_model **m
     case C_RESTORE: {
         ms_model *n = NULL;
         /* `restore -`: a copy of the accepted model, as a restore of its SAV would give
-         * (ms_sav_clone's contract: what ms_sav_read() of ms_sav_write() builds) */
+         * (ms_sav_clone's contract: what ms_sav_read() of ms_sav_write() builds), into the
+         * model in hand when it has the accepted one's mesh (ms_sav_clone_into) */
         if (!strcmp(c->arg, "-"))
-            rc = ss->acc ? ms_sav_clone(ss->acc, &n)
+            rc = ss->acc ? ms_sav_clone_into(mp, ss->acc)
                          : cm_error_set_at(__FILE__, __LINE__, CM_ERR_INPUT, "%s:%d: `restore -`: no accepted model in "
                                            "this session (a batch's `accept` keeps one)", file, c->line);
-        else rc = restore(ss, c->arg, &n);
-        if (rc == CM_OK) { ms_model_free(*mp); *mp = n; }
+        else if ((rc = restore(ss, c->arg, &n)) == CM_OK) { ms_model_free(*mp); *mp = n; }
         st->io_s += cm_wall_s() - t0;
         break;
     }
@@ -414,12 +414,9 @@ static int exec(ms_session *ss, const char *file, const command *c, ms_model **m
         break;
     }
     case C_HISTORY: rc = ms_history_add(m, c->arg, c->arg2, c->index); break;
-    case C_ACCEPT: { /* a copy, so that the batches after it cannot change it */
-        ms_model *a = NULL;
-        rc = ms_sav_clone(m, &a);
-        if (rc == CM_OK) { ms_model_free(ss->acc); ss->acc = a; }
+    case C_ACCEPT: /* a copy, so that the batches after it cannot change it (into the last one's arrays) */
+        rc = ms_sav_clone_into(&ss->acc, m);
         break;
-    }
     case C_PRINT:
         if (!ss->hooks.writer) break;
         if (!strcmp(c->arg, "ratio")) printf("ratio %.6g\n", ms_model_last_ratio(m));

@@ -1042,36 +1042,61 @@ fail_rc:
 
 #define COPY_ARR(dst, src, count) memcpy((dst), (src), sizeof *(dst) * (size_t)(count))
 
-int ms_sav_clone(const ms_model *s, ms_model **out)
+/* m's histories made s's (names, kinds, values), allocating first: on failure (CM_ERR_NOMEM)
+ * m's histories are as they were. A count that differs gets a new array (capacity n + 8 each,
+ * as ms_sav_read gives); the same count keeps m's value arrays, grown where too small. */
+static int copy_histories(ms_model *m, const ms_model *s)
 {
-    *out = NULL;
-    ms_model *m = calloc(1, sizeof *m);
-    if (!m) CM_FAIL(CM_ERR_NOMEM, "out of memory");
-    int rc = CM_OK;
-    snprintf(m->scene, sizeof m->scene, "%s", s->scene);
-    m->geom = s->geom;
-    memcpy(m->n, s->n, sizeof m->n);
-    m->ek.bbar = s->ek.bbar;
-    if (s->general) {
-        rc = ms_model_general_mesh(m, s->nn, cm_mesh_nodes(s->mesh), s->nz, cm_mesh_cell_nodes(s->mesh),
-                                   cm_mesh_volumes(s->mesh), cm_mesh_centers(s->mesh));
-        if (rc != CM_OK) goto fail;
-    } else {
-        for (int a = 0; a < 3; a++) {
-            m->edges[a] = malloc(sizeof(double) * (size_t)(m->n[a] + 1));
-            if (!m->edges[a]) goto nomem;
-            COPY_ARR(m->edges[a], s->edges[a], m->n[a] + 1);
+    if (m->n_hist != s->n_hist) {
+        ms_history *h = s->n_hist > 0 ? calloc((size_t)s->n_hist, sizeof *h) : NULL;
+        int ok = s->n_hist == 0 || h != NULL;
+        for (int i = 0; ok && i < s->n_hist; i++) {
+            h[i].cap = s->hist[i].n + 8;
+            h[i].v = malloc(sizeof(double) * (size_t)h[i].cap);
+            ok = h[i].v != NULL;
         }
-        if ((rc = ms_model_build_mesh(m)) != CM_OK) goto fail;
+        if (!ok) {
+            for (int i = 0; h && i < s->n_hist; i++) free(h[i].v);
+            free(h);
+            CM_FAIL(CM_ERR_NOMEM, "out of memory copying a model's histories");
+        }
+        for (int i = 0; i < m->n_hist; i++) free(m->hist[i].v);
+        free(m->hist);
+        m->hist = h;
+        m->n_hist = s->n_hist;
+    } else {
+        for (int i = 0; i < s->n_hist; i++) {
+            if (m->hist[i].cap >= s->hist[i].n) continue;
+            double *v = realloc(m->hist[i].v, sizeof(double) * (size_t)(s->hist[i].n + 8));
+            if (!v) CM_FAIL(CM_ERR_NOMEM, "out of memory copying a model's histories");
+            m->hist[i].v = v;
+            m->hist[i].cap = s->hist[i].n + 8;
+        }
     }
-    m->n_mat = s->n_mat;
-    m->n_bc = s->n_bc;
-    m->mat = calloc((size_t)m->n_mat, sizeof *m->mat);
-    m->bc = calloc((size_t)m->n_bc + 1, sizeof *m->bc);
-    if (!m->mat || !m->bc) goto nomem;
+    for (int i = 0; i < s->n_hist; i++) {
+        const ms_history *hs = &s->hist[i];
+        ms_history *h = &m->hist[i];
+        snprintf(h->name, sizeof h->name, "%s", hs->name);
+        h->kind = hs->kind;
+        h->index = hs->index;
+        h->comp = hs->comp;
+        h->n = hs->n;
+        COPY_ARR(h->v, hs->v, h->n);
+    }
+    return CM_OK;
+}
+
+/* Everything the SAV holds but the mesh, from s into m, whose mesh is s's (same_mesh) and
+ * whose arrays are allocated for it (ms_model_alloc; n_mat materials, n_bc boundaries):
+ * what ms_sav_read of ms_sav_write(s) sets. On failure (out of memory for the histories,
+ * the only allocation) m is as it was. */
+static int copy_state(ms_model *m, const ms_model *s)
+{
+    CM_TRY(copy_histories(m, s));
+    snprintf(m->scene, sizeof m->scene, "%s", s->scene);
+    m->ek.bbar = s->ek.bbar;
     COPY_ARR(m->mat, s->mat, m->n_mat);
     COPY_ARR(m->bc, s->bc, m->n_bc);
-    if ((rc = ms_model_alloc(m)) != CM_OK) goto fail;
     /* /control */
     m->ratio_target = s->ratio_target;
     m->ratio_kind = s->ratio_kind;
@@ -1083,6 +1108,7 @@ int ms_sav_clone(const ms_model *s, ms_model **out)
     m->temperature_ref_k = s->temperature_ref_k;
     m->max_disp_m = s->max_disp_m;
     m->linear_solver = s->linear_solver;
+    m->fault = NULL;   /* not the SAV's: the program sets its own before a solve */
     m->reset_displacement = s->reset_displacement;
     m->layer_mat = s->layer_mat;
     m->well_zmin_m = s->well_zmin_m;
@@ -1114,25 +1140,37 @@ int ms_sav_clone(const ms_model *s, ms_model **out)
     m->n_cuts = s->n_cuts;
     m->step = s->step;
     snprintf(m->scheme, sizeof m->scheme, "%s", s->scheme);
-    /* /history */
-    if (s->n_hist > 0) {
-        m->hist = calloc((size_t)s->n_hist, sizeof *m->hist);
-        if (!m->hist) goto nomem;
-        for (int i = 0; i < s->n_hist; i++) {
-            const ms_history *hs = &s->hist[i];
-            ms_history *h = &m->hist[i];
-            m->n_hist = i + 1;
-            snprintf(h->name, sizeof h->name, "%s", hs->name);
-            h->kind = hs->kind;
-            h->index = hs->index;
-            h->comp = hs->comp;
-            h->n = hs->n;
-            h->cap = hs->n + 8;
-            h->v = malloc(sizeof(double) * (size_t)h->cap);
-            if (!h->v) goto nomem;
-            COPY_ARR(h->v, hs->v, h->n);
+    return CM_OK;
+}
+
+int ms_sav_clone(const ms_model *s, ms_model **out)
+{
+    *out = NULL;
+    ms_model *m = calloc(1, sizeof *m);
+    if (!m) CM_FAIL(CM_ERR_NOMEM, "out of memory");
+    int rc = CM_OK;
+    m->geom = s->geom;
+    memcpy(m->n, s->n, sizeof m->n);
+    m->ek.bbar = s->ek.bbar;
+    if (s->general) {
+        rc = ms_model_general_mesh(m, s->nn, cm_mesh_nodes(s->mesh), s->nz, cm_mesh_cell_nodes(s->mesh),
+                                   cm_mesh_volumes(s->mesh), cm_mesh_centers(s->mesh));
+        if (rc != CM_OK) goto fail;
+    } else {
+        for (int a = 0; a < 3; a++) {
+            m->edges[a] = malloc(sizeof(double) * (size_t)(m->n[a] + 1));
+            if (!m->edges[a]) goto nomem;
+            COPY_ARR(m->edges[a], s->edges[a], m->n[a] + 1);
         }
+        if ((rc = ms_model_build_mesh(m)) != CM_OK) goto fail;
     }
+    m->n_mat = s->n_mat;
+    m->n_bc = s->n_bc;
+    m->mat = calloc((size_t)m->n_mat, sizeof *m->mat);
+    m->bc = calloc((size_t)m->n_bc + 1, sizeof *m->bc);
+    if (!m->mat || !m->bc) goto nomem;
+    if ((rc = ms_model_alloc(m)) != CM_OK) goto fail;
+    if ((rc = copy_state(m, s)) != CM_OK) goto fail;
     *out = m;
     return CM_OK;
 nomem:
@@ -1140,4 +1178,39 @@ nomem:
 fail:
     ms_model_free(m);
     return rc;
+}
+
+/* d holds the mesh a clone of s builds: the same kind, sizes and element, and the same
+ * coordinates to the bit (edges, or a general mesh's nodes, cells, volumes and centres);
+ * then every mesh-derived member of d (sides, box, counts) is what the clone computes. */
+static int same_mesh(const ms_model *d, const ms_model *s)
+{
+    if (d->general != s->general || d->geom != s->geom || memcmp(d->n, s->n, sizeof d->n) != 0 || d->nn != s->nn ||
+        d->nz != s->nz || d->dim != s->dim || d->npz != s->npz || d->ngp != s->ngp || d->ek.dim != s->ek.dim ||
+        d->ek.axi != s->ek.axi || d->ek.thickness_m != s->ek.thickness_m || !d->mesh || !s->mesh)
+        return 0;
+    if (!s->general) {
+        for (int a = 0; a < 3; a++)
+            if (memcmp(d->edges[a], s->edges[a], sizeof(double) * (size_t)(s->n[a] + 1)) != 0) return 0;
+        return 1;
+    }
+    const cm_mesh *a = d->mesh, *b = s->mesh;
+    size_t nn = (size_t)s->nn, nz = (size_t)s->nz;
+    return cm_mesh_n_nodes(a) == s->nn && cm_mesh_n_cells(a) == s->nz &&
+           memcmp(cm_mesh_nodes(a), cm_mesh_nodes(b), sizeof(double) * 3 * nn) == 0 &&
+           memcmp(cm_mesh_cell_nodes(a), cm_mesh_cell_nodes(b), sizeof(int) * 8 * nz) == 0 &&
+           memcmp(cm_mesh_volumes(a), cm_mesh_volumes(b), sizeof(double) * nz) == 0 &&
+           memcmp(cm_mesh_centers(a), cm_mesh_centers(b), sizeof(double) * 3 * nz) == 0;
+}
+
+int ms_sav_clone_into(ms_model **dst, const ms_model *s)
+{
+    ms_model *d = *dst;
+    if (d == s) return CM_OK;
+    if (d && same_mesh(d, s) && d->n_mat == s->n_mat && d->n_bc == s->n_bc) return copy_state(d, s);
+    ms_model *n = NULL;
+    CM_TRY(ms_sav_clone(s, &n));
+    ms_model_free(d);
+    *dst = n;
+    return CM_OK;
 }

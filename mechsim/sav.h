@@ -39,5 +39,12 @@ int ms_sav_read(const char *path, ms_model **out);
 /* A new model holding what the SAV of s holds, exactly as ms_sav_read() of
  * ms_sav_write(s) would build it (restore without the file: mechsim serve's cache). */
 int ms_sav_clone(const ms_model *s, ms_model **out);
+/* *dst made what ms_sav_clone(s) gives, in place when it can: when *dst holds the mesh a
+ * clone of s builds (the same kind, sizes and coordinates, bit for bit) and as many materials
+ * and boundaries, s's state is copied into *dst's arrays (every array and value the SAV
+ * holds; the mesh and what is derived from it kept), else a clone replaces *dst (freed; NULL:
+ * none). mechsim serve's `restore -` and `accept` each iteration: the mesh is not rebuilt nor
+ * the arrays allocated again. On failure (CM_ERR_NOMEM) *dst is as it was. */
+int ms_sav_clone_into(ms_model **dst, const ms_model *s);
 
 #endif

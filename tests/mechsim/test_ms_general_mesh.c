@@ -312,6 +312,24 @@ TEST(ms_general_mesh_sav_round_trip_continues_exactly)
     snprintf(sav2, sizeof sav2, "%s/b.sav", t_tmpdir());
     CHECK(ms_sav_write(r, sav2, NULL) == CM_OK);
     CHECK(ex_sav_check(sav2, NULL) == CM_OK);
+    /* `restore -` in place on the general mesh (ms_sav_clone_into; tests/mechsim/test_ms_restore.c
+     * for every member): the read-back model, moved by another load, takes c's state back into
+     * its own arrays; a solve from it then equals one from a clone of c, to the bit */
+    for (int z = 0; z < nz; z++) p[z] = 5e5;
+    CHECK(ms_model_set_pore_pressure(r, p) == CM_OK);
+    CHECK_MSG(ms_model_solve(r, 0, 0, &si) == CM_OK, "%s", cm_error_msg());
+    ms_model *x = r, *cc = NULL;
+    CHECK_INT(ms_sav_clone_into(&x, c), CM_OK);
+    CHECK_MSG(x == r, "the same general mesh: restored in place");
+    CHECK_INT(ms_sav_clone(c, &cc), CM_OK);
+    if (cc) {
+        CHECK(!memcmp(ms_model_displacement(x), ms_model_displacement(cc), sizeof(double) * (size_t)nd));
+        CHECK(ms_model_set_pore_pressure(x, p) == CM_OK && ms_model_set_pore_pressure(cc, p) == CM_OK);
+        CHECK_MSG(ms_model_solve(x, 0, 0, &si) == CM_OK && ms_model_solve(cc, 0, 0, &si) == CM_OK, "%s", cm_error_msg());
+        CHECK(!memcmp(ms_model_displacement(x), ms_model_displacement(cc), sizeof(double) * (size_t)nd));
+        CHECK(memcmp(ms_model_displacement(x), ms_model_displacement(c), sizeof(double) * (size_t)nd) != 0);
+    }
+    ms_model_free(cc);
     free(p);
     ms_model_free(m);
     ms_model_free(r);
