@@ -13,12 +13,12 @@
 #include <math.h>
 #include <string.h>
 
-/* Volume-averaged volumetric strain and mean effective stress of zone z. */
+/* Volume-averaged volumetric strain and mean effective stress of zone z (one computation of
+ * the zone's Gauss weights for both: model.h). */
 static void zone_ev_sm(const ms_model *m, int z, double *ev, double *sm)
 {
     double e[6], s[6];
-    ms_model_zone_strain(m, z, e);
-    ms_model_zone_stress(m, z, 1, s);
+    ms_model_zone_strain_stress(m, z, e, s);
     *ev = e[0] + e[1] + e[2];
     *sm = (s[0] + s[1] + s[2]) / 3.0;
 }

@@ -264,14 +264,20 @@ static void zone_weights(const ms_model *m, int z, double *w, double *vol)
     }
 }
 
-static void zone_avg(const ms_model *m, int z, const double *gpv, double out[6])
+/* The average of zone z's Gauss point values gpv (6 each) with its weights w (sum vol). */
+static void zone_avg_w(const ms_model *m, int z, const double *w, double vol, const double *gpv, double out[6])
 {
-    double w[MS_MAX_NGP], vol;
-    zone_weights(m, z, w, &vol);
     for (int k = 0; k < 6; k++) out[k] = 0.0;
     for (int ip = 0; ip < m->ngp; ip++)
         for (int k = 0; k < 6; k++) out[k] += w[ip] * gpv[6 * ((size_t)z * m->ngp + ip) + k];
     for (int k = 0; k < 6; k++) out[k] /= vol;
+}
+
+static void zone_avg(const ms_model *m, int z, const double *gpv, double out[6])
+{
+    double w[MS_MAX_NGP], vol;
+    zone_weights(m, z, w, &vol);
+    zone_avg_w(m, z, w, vol, gpv, out);
 }
 
 void ms_model_zone_stress(const ms_model *m, int z, int effective, double s[6])
@@ -284,6 +290,14 @@ void ms_model_zone_stress(const ms_model *m, int z, int effective, double s[6])
 }
 
 void ms_model_zone_strain(const ms_model *m, int z, double e[6]) { zone_avg(m, z, m->eps, e); }
+
+void ms_model_zone_strain_stress(const ms_model *m, int z, double e[6], double s_eff[6])
+{
+    double w[MS_MAX_NGP], vol;
+    zone_weights(m, z, w, &vol);
+    zone_avg_w(m, z, w, vol, m->eps, e);
+    zone_avg_w(m, z, w, vol, m->sig, s_eff);
+}
 
 int ms_model_zone_flags(const ms_model *m, int z)
 {

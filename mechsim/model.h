@@ -81,6 +81,10 @@ const double *ms_model_displacement(const ms_model *m); /* nn*dim (2-D: x, z) */
 /* Volume averages over the zone's Gauss points (Voigt, Pa / engineering strain). */
 void ms_model_zone_stress(const ms_model *m, int z, int effective, double s[6]);
 void ms_model_zone_strain(const ms_model *m, int z, double e[6]);
+/* Both of zone z's volume averages, strain and effective stress, from one computation of its
+ * Gauss weights: the values ms_model_zone_strain and ms_model_zone_stress(.., 1, ..) give, to
+ * the bit (the same sums), at half the Jacobians (the coupling's per-zone fields, coupling.c). */
+void ms_model_zone_strain_stress(const ms_model *m, int z, double e[6], double s_eff[6]);
 int ms_model_zone_flags(const ms_model *m, int z);   /* OR of the Gauss points' MC flags */
 double ms_model_zone_bulk(const ms_model *m, int z);
 double ms_model_zone_shear(const ms_model *m, int z);

@@ -180,3 +180,37 @@ TEST(ms_restore_in_place_equals_a_clone_and_continues_the_same)
     ms_model_free(acc);
     ms_model_free(w);
 }
+
+/* The coupling's per-zone averages (coupling.c zone_ev_sm) from one weights computation
+ * (ms_model_zone_strain_stress) are the separate averages' values to the bit: the same sums in
+ * the same order, so memcmp. A loaded, partly yielded r-z model (graded rings: every zone's
+ * weights differ) and a 3-D block. */
+TEST(ms_zone_strain_stress_equals_the_separate_averages)
+{
+    char scene[4096];
+    snprintf(scene, sizeof scene, SCENE, 8.0);
+    const char *block =
+        "[mesh]\nnx = 3\nny = 2\nnz = 2\nlength_x_m = 3\ngrowth_x = 1.4\ndy_m = 1\ndz_m = 1\n"
+        "[mech_material R]\nmodel = elastic\nbulk_modulus_pa = 2e9\nshear_modulus_pa = 1e9\n"
+        "[mech_boundary B]\nface = zmin\ntype = fixed\n[mech_boundary T]\nface = zmax\ntype = traction\npressure_pa = 1e6\n"
+        "[mech_boundary L]\nface = xmin\ntype = roller\n[mech_boundary F]\nface = ymin\ntype = roller\n";
+    const char *scenes[2] = {scene, block};
+    for (int g = 0; g < 2; g++) {
+        ms_model *m = ms_test_model(scenes[g]);
+        if (!m) return;
+        solve_ok(m, "load");
+        if (g == 0) { set_pressure(m, -3e6); solve_ok(m, "depletion"); }
+        int differ = 0, moved = 0;
+        for (int z = 0; z < ms_model_n_zones(m); z++) {
+            double e[6], s[6], e1[6], s1[6];
+            ms_model_zone_strain_stress(m, z, e, s);
+            ms_model_zone_strain(m, z, e1);
+            ms_model_zone_stress(m, z, 1, s1);
+            differ += memcmp(e, e1, sizeof e) != 0 || memcmp(s, s1, sizeof s) != 0;
+            moved += e1[0] + e1[1] + e1[2] != 0;
+        }
+        CHECK_MSG(differ == 0, "scene %d: %d zones differ", g, differ);
+        CHECK_MSG(moved > 0, "scene %d: no zone strained", g);
+        ms_model_free(m);
+    }
+}
