@@ -202,6 +202,19 @@ static int num_text(char *b, size_t cap, double v)
     return n16;
 }
 
+/* The decimal text of v at b (what "%lld" prints; b holds 21 characters or more): its length. */
+static int int_text(char *b, long long v)
+{
+    char t[24];
+    int n = 0, k = 0;
+    unsigned long long u = v < 0 ? 0ULL - (unsigned long long)v : (unsigned long long)v;
+    do { t[k++] = (char)('0' + u % 10); u /= 10; } while (u);
+    if (v < 0) b[n++] = '-';
+    while (k) b[n++] = t[--k];
+    b[n] = '\0';
+    return n;
+}
+
 /* Round-trip exact: the fewest of 15, 16 or 17 significant digits that strtod reads back as
  * the same double (17 always do, IEEE 754 binary64), so a value written and read again (the
  * coupler's progress.json: time_s, dt_next_s) continues exactly, and short values stay short. */
@@ -215,15 +228,20 @@ void cm_json_num(cm_json *j, const char *key, double v)
     int n;
     if (v == floor(v) && fabs(v) < 1e15) {
         /* a whole number below 10^15 is exact in binary64 and in 15 digits: what %.15g
-         * prints for it, without the round trip's search */
-        n = snprintf(b, sizeof b, "%.0f", v);
+         * prints for it, without the round trip's search (its integer's digits) */
+        n = int_text(b, (long long)v);
     } else {
         n = num_text(b, sizeof b, v);
     }
     put_raw(j, b, n > 0 ? (size_t)n : 0);
 }
 
-void cm_json_int(cm_json *j, const char *key, long v) { member(j, key); put(j, "%ld", v); }
+void cm_json_int(cm_json *j, const char *key, long v)
+{
+    member(j, key);
+    char b[24];
+    put_raw(j, b, (size_t)int_text(b, v));
+}
 void cm_json_bool(cm_json *j, const char *key, int v) { member(j, key); put_raw(j, v ? "true" : "false", v ? 4 : 5); }
 void cm_json_null(cm_json *j, const char *key) { member(j, key); put_raw(j, "null", 4); }
 void cm_json_str(cm_json *j, const char *key, const char *v) { member(j, key); put_string(j, v ? v : ""); }

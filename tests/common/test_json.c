@@ -3,6 +3,7 @@
 #include "common/json.h"
 #include "common/status.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -186,6 +187,11 @@ TEST(json_number_text_matches_the_digit_search)
                             123456789012345678.0, 1e21, 1e22, 0.1, 0.5, 1.0 / 3.0, 9.9999999999999995e-5,
                             0.0001, 99999999999999.99, 999999999999999.9, 0.30000000000000004};
     for (size_t i = 0; i < sizeof fixed / sizeof fixed[0]; i++) v[n++] = fixed[i];
+    for (int k = 0; k < 300; k++) { /* whole numbers below 10^15 (their own path): random, and 10^k - 1 */
+        s ^= s << 13; s ^= s >> 7; s ^= s << 17;
+        double w = k < 15 ? pow(10.0, k + 1) - 1 : (double)(s % 1000000000000000ULL) / (double)(1ULL << (k % 40));
+        v[n++] = floor(w) * (k % 2 ? -1 : 1);
+    }
     int halves = 0; /* 17 digits ending in "50" (15 digits) or "5" (16): the direct-conversion cases */
     for (int i = 0; i < n; i++) {
         char e[40];
@@ -217,6 +223,18 @@ TEST(json_number_text_matches_the_digit_search)
         t = end ? end + 1 : t + len;
     }
     CHECK_INT(bad, 0);
+    /* integers: the text of %ld, the extremes included */
+    const long li[] = {0, 1, -1, 9, 10, -10, 1234567890123L, LONG_MAX, LONG_MIN};
+    for (size_t i = 0; i < sizeof li / sizeof li[0]; i++) {
+        cm_json *ji = NULL;
+        CHECK_INT(cm_json_create(&ji), CM_OK);
+        if (!ji) break;
+        cm_json_int(ji, NULL, li[i]);
+        char want[32];
+        snprintf(want, sizeof want, "%ld", li[i]);
+        CHECK_MSG(!strcmp(cm_json_text(ji), want), "%ld written as '%s'", li[i], cm_json_text(ji));
+        cm_json_free(ji);
+    }
     cm_json_doc *d = NULL;
     CHECK_MSG(cm_json_parse(text, strlen(text), "numbers", &d) == CM_OK, "%s", cm_error_msg());
     cm_json_doc_free(d);
