@@ -17,6 +17,7 @@ void ms_model_free(ms_model *m)
     for (int a = 0; a < 3; a++) free(m->edges[a]);
     free(m->node_side);
     for (int f = 0; f < 6; f++) { free(m->side_zone[f]); free(m->side_face[f]); }
+    free(m->zone_w); free(m->zone_vol);
     free(m->mat); free(m->zmat); free(m->bc);
     free(m->K); free(m->G); free(m->coh);
     free(m->pp); free(m->temp); free(m->sh); free(m->si);
@@ -94,6 +95,28 @@ static int build_sides(ms_model *m)
     return CM_OK;
 }
 
+/* Every zone's Gauss weights and volume, once per mesh: the zone averages (strain, stress,
+ * the coupling's fields each call) read them instead of forming the Jacobians again. A zone
+ * whose Jacobian fails (degenerate) averages with equal weights. */
+static int build_weights(ms_model *m)
+{
+    free(m->zone_w);
+    free(m->zone_vol);
+    m->zone_w = malloc(sizeof(double) * ((size_t)m->nz * (size_t)m->ngp + 1));
+    m->zone_vol = malloc(sizeof(double) * ((size_t)m->nz + 1));
+    if (!m->zone_w || !m->zone_vol) CM_FAIL(CM_ERR_NOMEM, "out of memory");
+    for (int z = 0; z < m->nz; z++) {
+        double xe[3 * MS_MAX_NPZ], *w = m->zone_w + (size_t)z * m->ngp;
+        ms_zone_coords(m, z, xe);
+        if (ms_elem_weights(&m->ek, xe, w, &m->zone_vol[z]) != CM_OK) {
+            for (int i = 0; i < m->ngp; i++) w[i] = 1.0;
+            m->zone_vol[z] = m->ngp;
+            cm_error_clear();
+        }
+    }
+    return CM_OK;
+}
+
 int ms_model_build_mesh(ms_model *m)
 {
     if (!m->general) {
@@ -116,7 +139,8 @@ int ms_model_build_mesh(ms_model *m)
     m->ndof_e = ms_elem_ndof(&m->ek);
     m->nn = cm_mesh_n_nodes(m->mesh);
     m->nz = cm_mesh_n_cells(m->mesh);
-    return build_sides(m);
+    CM_TRY(build_sides(m));
+    return build_weights(m);
 }
 
 int ms_model_general_mesh(ms_model *m, int nn, const double *nodes, int nz, const int *cells, const double *vol,
@@ -252,17 +276,6 @@ long ms_model_n_solves(const ms_model *m) { return m->n_solves; }
 long ms_model_n_newton(const ms_model *m) { return m->n_newton; }
 int ms_model_resets_displacement(const ms_model *m) { return m->reset_displacement; }
 
-/* Gauss weights of zone z (for volume averages). */
-static void zone_weights(const ms_model *m, int z, double *w, double *vol)
-{
-    double xe[3 * MS_MAX_NPZ];
-    ms_zone_coords(m, z, xe);
-    if (ms_elem_weights(&m->ek, xe, w, vol) != CM_OK) {
-        for (int i = 0; i < m->ngp; i++) w[i] = 1.0;
-        *vol = m->ngp;
-        cm_error_clear();
-    }
-}
 
 /* The average of zone z's Gauss point values gpv (6 each) with its weights w (sum vol). */
 static void zone_avg_w(const ms_model *m, int z, const double *w, double vol, const double *gpv, double out[6])
@@ -273,11 +286,10 @@ static void zone_avg_w(const ms_model *m, int z, const double *w, double vol, co
     for (int k = 0; k < 6; k++) out[k] /= vol;
 }
 
+/* ... with the weights the mesh was built with (build_weights) */
 static void zone_avg(const ms_model *m, int z, const double *gpv, double out[6])
 {
-    double w[MS_MAX_NGP], vol;
-    zone_weights(m, z, w, &vol);
-    zone_avg_w(m, z, w, vol, gpv, out);
+    zone_avg_w(m, z, m->zone_w + (size_t)z * m->ngp, m->zone_vol[z], gpv, out);
 }
 
 void ms_model_zone_stress(const ms_model *m, int z, int effective, double s[6])
@@ -293,10 +305,8 @@ void ms_model_zone_strain(const ms_model *m, int z, double e[6]) { zone_avg(m, z
 
 void ms_model_zone_strain_stress(const ms_model *m, int z, double e[6], double s_eff[6])
 {
-    double w[MS_MAX_NGP], vol;
-    zone_weights(m, z, w, &vol);
-    zone_avg_w(m, z, w, vol, m->eps, e);
-    zone_avg_w(m, z, w, vol, m->sig, s_eff);
+    zone_avg(m, z, m->eps, e);
+    zone_avg(m, z, m->sig, s_eff);
 }
 
 int ms_model_zone_flags(const ms_model *m, int z)

@@ -70,6 +70,9 @@ typedef struct ms_model {
     unsigned char *node_side; /* nn: bit f set when the node lies on side f (cm_face) of the box */
     int side_n[6];          /* zone faces on each side: zone, local face (element.h's order) */
     int *side_zone[6], *side_face[6];
+    double *zone_w;         /* nz*ngp: each zone's Gauss weights (m^3, ms_elem_weights; 1 each for a degenerate
+                             * zone), computed with the mesh (ms_model_build_mesh): zone averages use them */
+    double *zone_vol;       /* nz: their sums */
     ms_elem_kind ek;
     int dim, npz, ngp, ndof_e;
     int nn, nz;             /* nodes, zones */

@@ -181,11 +181,12 @@ TEST(ms_restore_in_place_equals_a_clone_and_continues_the_same)
     ms_model_free(w);
 }
 
-/* The coupling's per-zone averages (coupling.c zone_ev_sm) from one weights computation
- * (ms_model_zone_strain_stress) are the separate averages' values to the bit: the same sums in
- * the same order, so memcmp. A loaded, partly yielded r-z model (graded rings: every zone's
- * weights differ) and a 3-D block. */
-TEST(ms_zone_strain_stress_equals_the_separate_averages)
+/* The Gauss weights a model keeps with its mesh (model.c build_weights) are the element's
+ * (ms_elem_weights on the zone's corners, computed here), and the coupling's per-zone
+ * averages (coupling.c zone_ev_sm: ms_model_zone_strain_stress) are the separate averages'
+ * values: the same numbers by the same code, so memcmp. A loaded, partly yielded r-z model
+ * (graded rings: every zone's weights differ) and a 3-D block. */
+TEST(ms_zone_weights_kept_and_averages_equal_the_separate_ones)
 {
     char scene[4096];
     snprintf(scene, sizeof scene, SCENE, 8.0);
@@ -200,8 +201,13 @@ TEST(ms_zone_strain_stress_equals_the_separate_averages)
         if (!m) return;
         solve_ok(m, "load");
         if (g == 0) { set_pressure(m, -3e6); solve_ok(m, "depletion"); }
-        int differ = 0, moved = 0;
+        int differ = 0, moved = 0, wdiffer = 0;
         for (int z = 0; z < ms_model_n_zones(m); z++) {
+            double xe[3 * MS_MAX_NPZ], w[MS_MAX_NGP], vol;
+            CHECK_INT(ms_zone_coords(m, z, xe), CM_OK);
+            CHECK_INT(ms_elem_weights(&m->ek, xe, w, &vol), CM_OK);
+            wdiffer += memcmp(w, m->zone_w + (size_t)z * m->ngp, sizeof(double) * (size_t)m->ngp) != 0 ||
+                       vol != m->zone_vol[z] || !(vol > 0);
             double e[6], s[6], e1[6], s1[6];
             ms_model_zone_strain_stress(m, z, e, s);
             ms_model_zone_strain(m, z, e1);
@@ -209,6 +215,7 @@ TEST(ms_zone_strain_stress_equals_the_separate_averages)
             differ += memcmp(e, e1, sizeof e) != 0 || memcmp(s, s1, sizeof s) != 0;
             moved += e1[0] + e1[1] + e1[2] != 0;
         }
+        CHECK_MSG(wdiffer == 0, "scene %d: %d zones' kept weights differ from the element's", g, wdiffer);
         CHECK_MSG(differ == 0, "scene %d: %d zones differ", g, differ);
         CHECK_MSG(moved > 0, "scene %d: no zone strained", g);
         ms_model_free(m);
