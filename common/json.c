@@ -6,6 +6,7 @@
 #include <jansson.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -176,24 +177,80 @@ static int candidate(char *b, size_t cap, double v, int neg, const char *d17, in
     return g_text(b, neg, dig, p, x);
 }
 
+/* 128-bit unsigned integers (GCC and Clang on 64-bit targets) for exact decimal scaling */
+__extension__ typedef unsigned __int128 u128;
+
+/* The 17 significant digits of v, correctly rounded (what "%.16e" prints), into d17, and its
+ * decimal exponent into *xo, by exact integer arithmetic: v = m 2^e (m < 2^53) scaled by
+ * 10^k, k = 16 - x, is q + rem / den with q, rem, den integers below 2^127 when
+ * 1e-6 <= v < 1e38 (then k <= 22, 10^22 < 2^74). 0 when v is outside that range or the
+ * remainder is exactly half (a tie: glibc's rounding rule decides there, so the caller
+ * converts with snprintf). */
+static int digits17(double v, char d17[17], int *xo)
+{
+    if (!(v >= 1e-6 && v < 1e38)) return 0;
+    int e2;
+    uint64_t m = (uint64_t)ldexp(frexp(v, &e2), 53);   /* exact: v = m 2^(e2 - 53) */
+    int e = e2 - 53;
+    int x = (int)floor(log10(v));                      /* may be one off: corrected below */
+    for (int tries = 0; tries < 4; tries++) {
+        int k = 16 - x, ak = k < 0 ? -k : k;
+        if (ak > 22) return 0;
+        u128 p10 = 1, q, rem, den;
+        for (int i = 0; i < ak; i++) p10 *= 10u;
+        if (k >= 0) {   /* v 10^k = m 10^k 2^e */
+            u128 y = (u128)m * p10;                    /* < 2^53 2^74 */
+            if (e >= 0) {
+                if (e > 40) return 0;                  /* not reached for v < 1e17 (k >= 0): e <= 4 */
+                q = y << e; rem = 0; den = 1;
+            } else {
+                int sh = -e;
+                if (sh > 126) return 0;
+                q = y >> sh;
+                den = (u128)1 << sh;
+                rem = y & (den - 1);
+            }
+        } else {        /* v >= 1e17 > 2^53: an integer m 2^e < 2^127 (e <= 74), divided by 10^-k */
+            if (e < 0 || e > 74) return 0;
+            u128 y = (u128)m << e;
+            q = y / p10; rem = y % p10; den = p10;
+        }
+        if (q < (u128)10000000000000000ULL) { x--; continue; }
+        if (q >= (u128)100000000000000000ULL) { x++; continue; }
+        /* to nearest: rem / den against 1/2 (exactly half: the caller's snprintf) */
+        u128 twice = rem << 1;                         /* rem < den <= 2^126 */
+        if (twice == den) return 0;
+        if (twice > den) q++;
+        if (q == (u128)100000000000000000ULL) { q = 10000000000000000ULL; x++; }   /* 9.99..95 -> 10.0 */
+        uint64_t u = (uint64_t)q;
+        for (int i = 16; i >= 0; i--) { d17[i] = (char)('0' + u % 10); u /= 10; }
+        *xo = x;
+        return 1;
+    }
+    return 0;
+}
+
 /* The text "%.*g" with the fewest of 15, 16 or 17 significant digits that strtod reads back
- * as v (17 always do, IEEE 754 binary64) for a finite v other than 0, from one conversion to
- * 17 digits ("%.16e", correctly rounded by glibc's printf) and candidates rounded from its
- * digits, each checked by strtod (so the text round-trips by construction). 16 digits are
- * tried first: if the 15 digit text reads back, the 16 digit one, at least as close to v
- * (the nearest 16 digit decimal), reads back too; so when 16 fail, 17 it is, without trying
- * 15. The result is the text of the search "%.15g", "%.16g", "%.17g" it replaces
- * (tests/common/test_json.c); one conversion and one or two strtod calls instead of up to
- * three of each (callgrind: ~7.7k instructions a number before). */
+ * as v (17 always do, IEEE 754 binary64) for a finite v other than 0, from its 17 digits
+ * (digits17, or one "%.16e", correctly rounded by glibc's printf, outside digits17's range)
+ * and the 16 and 15 digit candidates rounded from them, each checked by strtod (so the text
+ * round-trips by construction). 16 digits are tried first: if the 15 digit text reads back,
+ * the 16 digit one, at least as close to v (the nearest 16 digit decimal), reads back too;
+ * so when 16 fail, 17 it is, without trying 15. The result is the text of the search
+ * "%.15g", "%.16g", "%.17g" it replaces (tests/common/test_json.c); one or two strtod calls
+ * and at most one conversion instead of up to three of each (callgrind: ~7.7k instructions
+ * a number before). */
 static int num_text(char *b, size_t cap, double v)
 {
-    char e[40], b16[40];
-    int neg = v < 0;
-    snprintf(e, sizeof e, "%.16e", neg ? -v : v);   /* d.dddddddddddddddde[+-]X.. */
-    char d17[17];
-    d17[0] = e[0];
-    memcpy(d17 + 1, e + 2, 16);
-    int x = atoi(e + 19);
+    char b16[40], d17[17];
+    int neg = v < 0, x;
+    if (!digits17(neg ? -v : v, d17, &x)) {
+        char e[40];
+        snprintf(e, sizeof e, "%.16e", neg ? -v : v);   /* d.dddddddddddddddde[+-]X.. */
+        d17[0] = e[0];
+        memcpy(d17 + 1, e + 2, 16);
+        x = atoi(e + 19);
+    }
     int n16 = candidate(b16, sizeof b16, v, neg, d17, x, 16);
     if (strtod(b16, NULL) != v) return g_text(b, neg, d17, 17, x);
     int n = candidate(b, cap, v, neg, d17, x, 15);

@@ -167,8 +167,8 @@ static int oracle_text(char *b, size_t cap, double v)
 
 TEST(json_number_text_matches_the_digit_search)
 {
-    enum { NR = 60000 };
-    static double v[NR + 2000];
+    enum { NR = 60000, NL = 40000 };
+    static double v[NR + NL + 3000];
     int n = 0;
     unsigned long long s = 0x9E3779B97F4A7C15ULL;
     while (n < NR) { /* random bit patterns: every exponent and sign, NaN/inf skipped */
@@ -176,6 +176,20 @@ TEST(json_number_text_matches_the_digit_search)
         double d;
         memcpy(&d, &s, sizeof d);
         if (isfinite(d)) v[n++] = d;
+    }
+    for (int i = 0; i < NL; i++) { /* log-uniform over 1e-8..1e40, where the digits come from integer arithmetic */
+        s ^= s << 13; s ^= s >> 7; s ^= s << 17;
+        double f = (double)(s >> 11) / 9007199254740992.0;
+        v[n++] = pow(10.0, -8.0 + 48.0 * f) * (s & 1 ? -1 : 1);
+    }
+    for (int e = -7; e <= 39; e++) { /* next to the powers of ten: the exponent's guess one off */
+        char t[32];
+        snprintf(t, sizeof t, "1e%d", e);
+        double p10 = strtod(t, NULL);
+        v[n++] = nextafter(p10, 0.0);
+        v[n++] = nextafter(p10, HUGE_VAL);
+        v[n++] = nextafter(nextafter(p10, 0.0), 0.0);
+        v[n++] = p10 * (1 - 5e-17);
     }
     for (int e = -323; e <= 308; e++) { /* powers of ten, both signs */
         char t[32];
