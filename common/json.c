@@ -158,35 +158,23 @@ static int g_text(char *b, int neg, const char *dig, int p, int x)
     return n;
 }
 
-/* The p-digit candidate ("%.*g", p = 15 or 16) from the 17 digits d17 and exponent x of a
- * value v (neg: v < 0), at b; its length. Rounding the 17 digits again gives what a direct
- * conversion gives unless the digits dropped are exactly half a unit of the kept last place
- * ("50" for 15, "5" for 16): the 17 digits may then have been rounded up or down to that
- * half, so that candidate is converted directly. */
-static int candidate(char *b, size_t cap, double v, int neg, const char *d17, int x, int p)
-{
-    if (p == 15 ? d17[15] == '5' && d17[16] == '0' : d17[16] == '5') return snprintf(b, cap, "%.*g", p, v);
-    char dig[17];
-    memcpy(dig, d17, (size_t)p);
-    if (d17[p] >= '5') { /* round up, carrying */
-        int k = p - 1;
-        while (k >= 0 && dig[k] == '9') dig[k--] = '0';
-        if (k >= 0) dig[k]++;
-        else { dig[0] = '1'; x++; }   /* 9.99..9 -> 10.0..0: one decade up */
-    }
-    return g_text(b, neg, dig, p, x);
-}
-
 /* 128-bit unsigned integers (GCC and Clang on 64-bit targets) for exact decimal scaling */
 __extension__ typedef unsigned __int128 u128;
 
-/* The 17 significant digits of v, correctly rounded (what "%.16e" prints), into d17, and its
- * decimal exponent into *xo, by exact integer arithmetic: v = m 2^e (m < 2^53) scaled by
- * 10^k, k = 16 - x, is q + rem / den with q, rem, den integers below 2^127 when
- * 1e-6 <= v < 1e38 (then k <= 22, 10^22 < 2^74). 0 when v is outside that range or the
- * remainder is exactly half (a tie: glibc's rounding rule decides there, so the caller
- * converts with snprintf). */
-static int digits17(double v, char d17[17], int *xo)
+/* A positive v scaled by 10^k (k = 16 - x, x its decimal exponent) as the exact fraction
+ * num / den, and its spacing: v's ulp 2^e scaled the same, in units of 1/den (ulp), and
+ * whether the gap below v is half of it (m = 2^52: v a power of two); m even decides ties. */
+typedef struct {
+    u128 num, den, ulp;
+    int x, m_even, half_below;
+} scaled_v;
+
+/* The 17 significant digits of v > 0, correctly rounded (what "%.16e" prints), into d17, and
+ * v scaled exactly into *sv, by integer arithmetic: v = m 2^e (m < 2^53) times 10^k is num /
+ * den with integers below 2^127 when 1e-6 <= v < 1e38 (then |k| <= 22, 10^22 < 2^74).
+ * 0 when v is outside that range or the digits after the 17th are exactly half (a tie:
+ * glibc's rounding rule decides there, so the caller converts with snprintf). */
+static int digits17(double v, char d17[17], scaled_v *sv)
 {
     if (!(v >= 1e-6 && v < 1e38)) return 0;
     int e2;
@@ -196,65 +184,122 @@ static int digits17(double v, char d17[17], int *xo)
     for (int tries = 0; tries < 4; tries++) {
         int k = 16 - x, ak = k < 0 ? -k : k;
         if (ak > 22) return 0;
-        u128 p10 = 1, q, rem, den;
+        u128 p10 = 1, num, den, ulp;
         for (int i = 0; i < ak; i++) p10 *= 10u;
         if (k >= 0) {   /* v 10^k = m 10^k 2^e */
-            u128 y = (u128)m * p10;                    /* < 2^53 2^74 */
-            if (e >= 0) {
-                if (e > 40) return 0;                  /* not reached for v < 1e17 (k >= 0): e <= 4 */
-                q = y << e; rem = 0; den = 1;
+            num = (u128)m * p10;                       /* < 2^53 2^74 */
+            if (e >= 0) {                              /* v >= 2^52: e <= 4 while v < 1e17 (k >= 0) */
+                if (e > 40) return 0;
+                num <<= e; den = 1; ulp = p10 << e;
             } else {
-                int sh = -e;
-                if (sh > 126) return 0;
-                q = y >> sh;
-                den = (u128)1 << sh;
-                rem = y & (den - 1);
+                if (-e > 126) return 0;
+                den = (u128)1 << -e; ulp = p10;
             }
-        } else {        /* v >= 1e17 > 2^53: an integer m 2^e < 2^127 (e <= 74), divided by 10^-k */
+        } else {        /* v >= 1e17 > 2^53: the integer m 2^e < 2^127 (e <= 74) over 10^-k */
             if (e < 0 || e > 74) return 0;
-            u128 y = (u128)m << e;
-            q = y / p10; rem = y % p10; den = p10;
+            num = (u128)m << e; den = p10; ulp = (u128)1 << e;
         }
+        u128 q = num / den, rem = num % den;
         if (q < (u128)10000000000000000ULL) { x--; continue; }
         if (q >= (u128)100000000000000000ULL) { x++; continue; }
         /* to nearest: rem / den against 1/2 (exactly half: the caller's snprintf) */
         u128 twice = rem << 1;                         /* rem < den <= 2^126 */
         if (twice == den) return 0;
         if (twice > den) q++;
-        if (q == (u128)100000000000000000ULL) { q = 10000000000000000ULL; x++; }   /* 9.99..95 -> 10.0 */
+        int xr = x;
+        if (q == (u128)100000000000000000ULL) { q = 10000000000000000ULL; xr++; }   /* 9.99..95 -> 10.0 */
         uint64_t u = (uint64_t)q;
         for (int i = 16; i >= 0; i--) { d17[i] = (char)('0' + u % 10); u /= 10; }
-        *xo = x;
+        *sv = (scaled_v){num, den, ulp, x, (m & 1) == 0, m == (1ULL << 52)};
+        if (xr != x) return 0;   /* 17 nines rounded up a decade: rare, the caller's snprintf keeps it simple */
         return 1;
     }
     return 0;
 }
 
+/* Does the decimal of p digits dig, exponent xr, read back as the v of sv (strtod's rule:
+ * the nearest double, ties to the even mantissa)? Exactly, in sv's integers: the decimal
+ * scaled by 10^k is c (an integer below 10^17 + 1), v's rounding interval around num / den
+ * is half an ulp above and half (a quarter when v is a power of two) below. */
+static int reads_back(const scaled_v *sv, const char *dig, int p, int xr)
+{
+    u128 c = 0;
+    for (int i = 0; i < p; i++) c = c * 10u + (u128)(dig[i] - '0');
+    for (int i = p; i < 17 + (xr - sv->x); i++) c *= 10u;
+    u128 cd = c * sv->den;   /* within 101 den of num (< 2^127): no overflow */
+    int above = cd > sv->num;
+    u128 d4 = (above ? cd - sv->num : sv->num - cd) << 2, lim = above || !sv->half_below ? sv->ulp << 1 : sv->ulp;
+    return d4 < lim || (d4 == lim && sv->m_even);
+}
+
+/* The p digits (p = 15 or 16) rounded from the 17 digits d17 into dig, the exponent into
+ * *xr; 0 when the digits dropped are exactly half a unit of the kept last place ("50" for
+ * 15, "5" for 16): the 17 digits may then have been rounded up or down to that half, so only
+ * a direct conversion tells. */
+static int round_digits(const char *d17, int x, int p, char *dig, int *xr)
+{
+    if (p == 15 ? d17[15] == '5' && d17[16] == '0' : d17[16] == '5') return 0;
+    memcpy(dig, d17, (size_t)p);
+    *xr = x;
+    if (d17[p] >= '5') { /* round up, carrying */
+        int k = p - 1;
+        while (k >= 0 && dig[k] == '9') dig[k--] = '0';
+        if (k >= 0) dig[k]++;
+        else { dig[0] = '1'; (*xr)++; }   /* 9.99..9 -> 10.0..0: one decade up */
+    }
+    return 1;
+}
+
 /* The text "%.*g" with the fewest of 15, 16 or 17 significant digits that strtod reads back
  * as v (17 always do, IEEE 754 binary64) for a finite v other than 0, from its 17 digits
  * (digits17, or one "%.16e", correctly rounded by glibc's printf, outside digits17's range)
- * and the 16 and 15 digit candidates rounded from them, each checked by strtod (so the text
- * round-trips by construction). 16 digits are tried first: if the 15 digit text reads back,
- * the 16 digit one, at least as close to v (the nearest 16 digit decimal), reads back too;
- * so when 16 fail, 17 it is, without trying 15. The result is the text of the search
- * "%.15g", "%.16g", "%.17g" it replaces (tests/common/test_json.c); one or two strtod calls
- * and at most one conversion instead of up to three of each (callgrind: ~7.7k instructions
- * a number before). */
+ * and the 16 and 15 digit candidates rounded from them, each checked: exactly in integers
+ * where digits17 gave the digits (reads_back, strtod's own rule), else by strtod; so the text
+ * round-trips by construction. 16 digits are tried first: if the 15 digit text reads back,
+ * the 16 digit one, at least as close to v (the nearest 16 digit decimal), reads back too,
+ * unless v is a power of two (its rounding interval reaches half as far below as above: the
+ * 15 digit text above v may read back where the 16 digit one below does not); so when 16
+ * fail, 17 it is, without trying 15, but for powers of two. The result is the text of the search
+ * "%.15g", "%.16g", "%.17g" it replaces (tests/common/test_json.c: over 100k values against
+ * that search), without its up to three conversions and strtod calls (callgrind: ~7.7k
+ * instructions a number before). */
 static int num_text(char *b, size_t cap, double v)
 {
-    char b16[40], d17[17];
-    int neg = v < 0, x;
-    if (!digits17(neg ? -v : v, d17, &x)) {
+    char b16[40], d17[17], dig[17];
+    int neg = v < 0, x, xr;
+    scaled_v sv;
+    int exact = digits17(neg ? -v : v, d17, &sv);
+    if (exact) x = sv.x;
+    else {
         char e[40];
         snprintf(e, sizeof e, "%.16e", neg ? -v : v);   /* d.dddddddddddddddde[+-]X.. */
         d17[0] = e[0];
         memcpy(d17 + 1, e + 2, 16);
         x = atoi(e + 19);
     }
-    int n16 = candidate(b16, sizeof b16, v, neg, d17, x, 16);
-    if (strtod(b16, NULL) != v) return g_text(b, neg, d17, 17, x);
-    int n = candidate(b, cap, v, neg, d17, x, 15);
-    if (!strcmp(b, b16) || strtod(b, NULL) == v) return n;   /* the same text: the 16th digit a 0 */
+    /* 16 digits, then 15: each text rounded from the 17 digits and checked exactly (sv) or
+     * by strtod, or at a half unit converted directly and checked by strtod */
+    int n16, ok;
+    if (round_digits(d17, x, 16, dig, &xr)) {
+        n16 = g_text(b16, neg, dig, 16, xr);
+        ok = exact ? reads_back(&sv, dig, 16, xr) : strtod(b16, NULL) == v;
+    } else {
+        n16 = snprintf(b16, sizeof b16, "%.16g", v);
+        ok = strtod(b16, NULL) == v;
+    }
+    int e2, pow2 = frexp(v, &e2) == (neg ? -0.5 : 0.5); /* the gap below a power of two is half the gap above */
+    if (!ok && !pow2) return g_text(b, neg, d17, 17, x);
+    int ok16 = ok, n;
+    if (round_digits(d17, x, 15, dig, &xr)) {
+        n = g_text(b, neg, dig, 15, xr);
+        if (!strcmp(b, b16)) ok = ok16;   /* the same text: the 16th digit a 0 */
+        else ok = exact ? reads_back(&sv, dig, 15, xr) : strtod(b, NULL) == v;
+    } else {
+        n = snprintf(b, cap, "%.15g", v);
+        ok = strtod(b, NULL) == v;
+    }
+    if (ok) return n;
+    if (!ok16) return g_text(b, neg, d17, 17, x);
     memcpy(b, b16, (size_t)n16 + 1);
     return n16;
 }

@@ -149,7 +149,7 @@ TEST(json_reader_reads_the_writer_exactly)
 /* The writer's number text against an independent oracle, the search it replaced: the first
  * of "%.15g", "%.16g", "%.17g" that strtod reads back as the value (C11 7.21.6.1 and glibc's
  * correctly rounded conversions). Over random bit patterns (every exponent: subnormals,
- * huge values), powers of ten, whole numbers beyond 10^15, values whose 17 digits end in
+ * huge values), powers of ten and of two, whole numbers beyond 10^15, values whose 17 digits end in
  * exactly half a unit of the 15th or 16th place (where rounding the 17 digits again could
  * differ from a direct conversion), negative zero and the extremes: the same text (so never
  * more than 17 significant digits, and never longer than %.17g's except where %g's style
@@ -168,7 +168,7 @@ static int oracle_text(char *b, size_t cap, double v)
 TEST(json_number_text_matches_the_digit_search)
 {
     enum { NR = 60000, NL = 40000 };
-    static double v[NR + NL + 3000];
+    static double v[NR + NL + 8000];
     int n = 0;
     unsigned long long s = 0x9E3779B97F4A7C15ULL;
     while (n < NR) { /* random bit patterns: every exponent and sign, NaN/inf skipped */
@@ -190,6 +190,11 @@ TEST(json_number_text_matches_the_digit_search)
         v[n++] = nextafter(p10, HUGE_VAL);
         v[n++] = nextafter(nextafter(p10, 0.0), 0.0);
         v[n++] = p10 * (1 - 5e-17);
+    }
+    for (int e = -1074; e <= 1023; e++) { /* powers of two (the gap below is half the gap above) */
+        double p2 = ldexp(1.0, e);
+        v[n++] = p2;
+        if (e % 3 == 0) { v[n++] = nextafter(p2, 0.0); v[n++] = -nextafter(p2, HUGE_VAL); }
     }
     for (int e = -323; e <= 308; e++) { /* powers of ten, both signs */
         char t[32];
