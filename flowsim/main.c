@@ -797,6 +797,11 @@ static int cmd_serve(fs_model *m, cm_fault *fault)
     const size_t obuf_len = (size_t)1 << 16;
     char *obuf = malloc(obuf_len);
     if (obuf) setvbuf(out, obuf, _IOFBF, obuf_len);
+    /* and a request (line and frame, sent in one write by the coupler) arrives in one read():
+     * stdin's default buffer on a socket is 4 KiB too, less than a 60-cell flow_to_mech frame
+     * (strace: flowsim serve 2 reads a call) */
+    char *ibuf = malloc(obuf_len);
+    if (ibuf) setvbuf(stdin, ibuf, _IOFBF, obuf_len);
     serve_cache sc;
     memset(&sc, 0, sizeof sc);
     const char *ew = getenv("HBSIM_FLOW_WARM");
@@ -831,6 +836,8 @@ static int cmd_serve(fs_model *m, cm_fault *fault)
     }
     fclose(out);
     free(obuf); /* after the fclose that flushed it */
+    fclose(stdin);   /* nothing more is read; then its buffer can go */
+    free(ibuf);
     free(frame);
     fprintf(stderr, "flowsim serve: start states from memory %ld times, read %ld times; %ld simulations made, reused %ld times; %ld deferred saves\n",
             sc.hits, sc.misses, sc.made, sc.reused, sc.saves);

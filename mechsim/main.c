@@ -234,9 +234,20 @@ static int cmd_serve(int argc, char **argv)
     const size_t obuf_len = (size_t)1 << 16;
     char *obuf = malloc(obuf_len);
     if (obuf) setvbuf(out, obuf, _IOFBF, obuf_len);
+    /* and a request (line and frame, sent in one write by the coupler) arrives in one read():
+     * stdin's default buffer on a socket is 4 KiB too, less than a 60-cell flow_to_mech frame
+     * (strace: flowsim serve 2 reads a call) */
+    char *ibuf = malloc(obuf_len);
+    if (ibuf) setvbuf(stdin, ibuf, _IOFBF, obuf_len);
     ms_session *ss = NULL;   /* the restore cache and the solver workspace of every batch */
     cm_fault *fault = cm_fault_from_env(); /* HBSIM_FAULT, read once (common/fault.h) */
-    if (ms_session_create(1, &ss) != CM_OK) { fclose(out); free(obuf); return fail(CM_ERR_NOMEM, "serve"); }
+    if (ms_session_create(1, &ss) != CM_OK) {
+        fclose(out);
+        free(obuf);
+        fclose(stdin);
+        free(ibuf);
+        return fail(CM_ERR_NOMEM, "serve");
+    }
     ms_session_set_serving(ss, 1);
     ms_model *cur = NULL; /* the model the last batch left */
     char *frame = NULL;   /* the last frame received, for the next line only */
@@ -291,6 +302,8 @@ static int cmd_serve(int argc, char **argv)
     }
     fclose(out);
     free(obuf); /* after the fclose that flushed it */
+    fclose(stdin);   /* nothing more is read; then its buffer can go */
+    free(ibuf);
     free(frame);
     ms_model_free(cur);
     ms_session_free(ss);
