@@ -180,26 +180,34 @@ static int digits17(double v, char d17[17], scaled_v *sv)
     int e2;
     uint64_t m = (uint64_t)ldexp(frexp(v, &e2), 53);   /* exact: v = m 2^(e2 - 53) */
     int e = e2 - 53;
-    int x = (int)floor(log10(v));                      /* may be one off: corrected below */
+    /* v in [2^(e2-1), 2^e2): log10 v in [(e2-1) log10 2, e2 log10 2), so this is floor(log10 v)
+     * or one less: corrected below */
+    int x = (int)floor((e2 - 1) * 0.30102999566398120);
+    static const uint64_t p10s[20] = {1ULL, 10ULL, 100ULL, 1000ULL, 10000ULL, 100000ULL, 1000000ULL, 10000000ULL,
+                                      100000000ULL, 1000000000ULL, 10000000000ULL, 100000000000ULL,
+                                      1000000000000ULL, 10000000000000ULL, 100000000000000ULL,
+                                      1000000000000000ULL, 10000000000000000ULL, 100000000000000000ULL,
+                                      1000000000000000000ULL, 10000000000000000000ULL};
     for (int tries = 0; tries < 4; tries++) {
         int k = 16 - x, ak = k < 0 ? -k : k;
         if (ak > 22) return 0;
-        u128 p10 = 1, num, den, ulp;
-        for (int i = 0; i < ak; i++) p10 *= 10u;
+        u128 p10 = ak < 20 ? (u128)p10s[ak] : (u128)p10s[19] * p10s[ak - 19], num, den, ulp, q, rem;
         if (k >= 0) {   /* v 10^k = m 10^k 2^e */
             num = (u128)m * p10;                       /* < 2^53 2^74 */
             if (e >= 0) {                              /* v >= 2^52: e <= 4 while v < 1e17 (k >= 0) */
                 if (e > 40) return 0;
                 num <<= e; den = 1; ulp = p10 << e;
+                q = num; rem = 0;
             } else {
                 if (-e > 126) return 0;
                 den = (u128)1 << -e; ulp = p10;
+                q = num >> -e; rem = num & (den - 1);
             }
         } else {        /* v >= 1e17 > 2^53: the integer m 2^e < 2^127 (e <= 74) over 10^-k */
             if (e < 0 || e > 74) return 0;
             num = (u128)m << e; den = p10; ulp = (u128)1 << e;
+            q = num / den; rem = num % den;
         }
-        u128 q = num / den, rem = num % den;
         if (q < (u128)10000000000000000ULL) { x--; continue; }
         if (q >= (u128)100000000000000000ULL) { x++; continue; }
         /* to nearest: rem / den against 1/2 (exactly half: the caller's snprintf) */
@@ -223,10 +231,10 @@ static int digits17(double v, char d17[17], scaled_v *sv)
  * is half an ulp above and half (a quarter when v is a power of two) below. */
 static int reads_back(const scaled_v *sv, const char *dig, int p, int xr)
 {
-    u128 c = 0;
-    for (int i = 0; i < p; i++) c = c * 10u + (u128)(dig[i] - '0');
+    uint64_t c = 0;   /* <= 10^17 < 2^57 */
+    for (int i = 0; i < p; i++) c = c * 10u + (uint64_t)(dig[i] - '0');
     for (int i = p; i < 17 + (xr - sv->x); i++) c *= 10u;
-    u128 cd = c * sv->den;   /* within 101 den of num (< 2^127): no overflow */
+    u128 cd = (u128)c * sv->den;   /* within 101 den of num (< 2^127): no overflow */
     int above = cd > sv->num;
     u128 d4 = (above ? cd - sv->num : sv->num - cd) << 2, lim = above || !sv->half_below ? sv->ulp << 1 : sv->ulp;
     return d4 < lim || (d4 == lim && sv->m_even);
