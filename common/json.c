@@ -165,7 +165,8 @@ __extension__ typedef unsigned __int128 u128;
  * num / den, and its spacing: v's ulp 2^e scaled the same, in units of 1/den (ulp), and
  * whether the gap below v is half of it (m = 2^52: v a power of two); m even decides ties. */
 typedef struct {
-    u128 num, den, ulp;
+    u128 num, den, ulp, rem;   /* rem: num - qt den */
+    uint64_t qt;               /* num / den, truncated: the first 17 digits */
     int x, m_even, half_below;
 } scaled_v;
 
@@ -210,6 +211,7 @@ static int digits17(double v, char d17[17], scaled_v *sv)
         }
         if (q < (u128)10000000000000000ULL) { x--; continue; }
         if (q >= (u128)100000000000000000ULL) { x++; continue; }
+        uint64_t qt = (uint64_t)q;
         /* to nearest: rem / den against 1/2 (exactly half: the caller's snprintf) */
         u128 twice = rem << 1;                         /* rem < den <= 2^126 */
         if (twice == den) return 0;
@@ -218,7 +220,7 @@ static int digits17(double v, char d17[17], scaled_v *sv)
         if (q == (u128)100000000000000000ULL) { q = 10000000000000000ULL; xr++; }   /* 9.99..95 -> 10.0 */
         uint64_t u = (uint64_t)q;
         for (int i = 16; i >= 0; i--) { d17[i] = (char)('0' + u % 10); u /= 10; }
-        *sv = (scaled_v){num, den, ulp, x, (m & 1) == 0, m == (1ULL << 52)};
+        *sv = (scaled_v){num, den, ulp, rem, qt, x, (m & 1) == 0, m == (1ULL << 52)};
         if (xr != x) return 0;   /* 17 nines rounded up a decade: rare, the caller's snprintf keeps it simple */
         return 1;
     }
@@ -238,6 +240,22 @@ static int reads_back(const scaled_v *sv, const char *dig, int p, int xr)
     int above = cd > sv->num;
     u128 d4 = (above ? cd - sv->num : sv->num - cd) << 2, lim = above || !sv->half_below ? sv->ulp << 1 : sv->ulp;
     return d4 < lim || (d4 == lim && sv->m_even);
+}
+
+/* The p digits (p = 15 or 16) of sv's value correctly rounded, into dig, the exponent into
+ * *xr: its first 17 digits qt and the rest rem / den give the digits dropped exactly, against
+ * half a unit of the p-th place. 0 when exactly half (glibc's rule decides: the caller's
+ * snprintf). */
+static int exact_digits(const scaled_v *sv, int p, char *dig, int *xr)
+{
+    uint64_t unit = p == 15 ? 100 : 10, t = sv->qt / unit, r = sv->qt % unit;
+    u128 dropped = (u128)r * sv->den + sv->rem, half = (u128)(unit / 2) * sv->den;   /* < 2^81 */
+    if (dropped == half) return 0;
+    if (dropped > half) t++;
+    *xr = sv->x;
+    if (t == (p == 15 ? 1000000000000000ULL : 10000000000000000ULL)) { t /= 10; (*xr)++; }   /* 9.9..9 -> 10.0 */
+    for (int i = p - 1; i >= 0; i--) { dig[i] = (char)('0' + t % 10); t /= 10; }
+    return 1;
 }
 
 /* The p digits (p = 15 or 16) rounded from the 17 digits d17 into dig, the exponent into
@@ -288,7 +306,7 @@ static int num_text(char *b, size_t cap, double v)
     /* 16 digits, then 15: each text rounded from the 17 digits and checked exactly (sv) or
      * by strtod, or at a half unit converted directly and checked by strtod */
     int n16, ok;
-    if (round_digits(d17, x, 16, dig, &xr)) {
+    if (exact ? exact_digits(&sv, 16, dig, &xr) : round_digits(d17, x, 16, dig, &xr)) {
         n16 = g_text(b16, neg, dig, 16, xr);
         ok = exact ? reads_back(&sv, dig, 16, xr) : strtod(b16, NULL) == v;
     } else {
@@ -298,7 +316,7 @@ static int num_text(char *b, size_t cap, double v)
     int e2, pow2 = frexp(v, &e2) == (neg ? -0.5 : 0.5); /* the gap below a power of two is half the gap above */
     if (!ok && !pow2) return g_text(b, neg, d17, 17, x);
     int ok16 = ok, n;
-    if (round_digits(d17, x, 15, dig, &xr)) {
+    if (exact ? exact_digits(&sv, 15, dig, &xr) : round_digits(d17, x, 15, dig, &xr)) {
         n = g_text(b, neg, dig, 15, xr);
         if (!strcmp(b, b16)) ok = ok16;   /* the same text: the 16th digit a 0 */
         else ok = exact ? reads_back(&sv, dig, 15, xr) : strtod(b, NULL) == v;
