@@ -6,6 +6,7 @@
 #include <jansson.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -123,6 +124,225 @@ void cm_json_end_object(cm_json *j) { close_(j, "}"); }
 void cm_json_begin_array(cm_json *j, const char *key) { open_(j, key, "["); }
 void cm_json_end_array(cm_json *j) { close_(j, "]"); }
 
+/* What "%.*g" prints for a positive value whose p significant digits (correctly rounded)
+ * are dig[0..p-1] and whose decimal exponent is x (d.dd..d x 10^x), the sign given by neg:
+ * C11 7.21.6.1's %g, style e when x < -4 or x >= p, else style f with p - 1 - x decimals;
+ * trailing zeros removed, and the point when no decimals remain; at least two exponent
+ * digits. b holds 32 characters or more; the length is returned. */
+static int g_text(char *b, int neg, const char *dig, int p, int x)
+{
+    int q = p, n = 0;
+    while (q > 1 && dig[q - 1] == '0') q--;
+    if (neg) b[n++] = '-';
+    if (x < -4 || x >= p) {
+        b[n++] = dig[0];
+        if (q > 1) { b[n++] = '.'; memcpy(b + n, dig + 1, (size_t)(q - 1)); n += q - 1; }
+        b[n++] = 'e';
+        b[n++] = x < 0 ? '-' : '+';
+        int ax = x < 0 ? -x : x;
+        if (ax >= 100) b[n++] = (char)('0' + ax / 100);
+        b[n++] = (char)('0' + ax / 10 % 10);
+        b[n++] = (char)('0' + ax % 10);
+    } else if (x >= 0) {
+        memcpy(b + n, dig, (size_t)x + 1);
+        n += x + 1;
+        if (q > x + 1) { b[n++] = '.'; memcpy(b + n, dig + x + 1, (size_t)(q - x - 1)); n += q - x - 1; }
+    } else {
+        b[n++] = '0';
+        b[n++] = '.';
+        for (int k = 0; k < -x - 1; k++) b[n++] = '0';
+        memcpy(b + n, dig, (size_t)q);
+        n += q;
+    }
+    b[n] = '\0';
+    return n;
+}
+
+/* 128-bit unsigned integers (GCC and Clang on 64-bit targets) for exact decimal scaling */
+__extension__ typedef unsigned __int128 u128;
+
+/* A positive v scaled by 10^k (k = 16 - x, x its decimal exponent) as the exact fraction
+ * num / den, and its spacing: v's ulp 2^e scaled the same, in units of 1/den (ulp), and
+ * whether the gap below v is half of it (m = 2^52: v a power of two); m even decides ties. */
+typedef struct {
+    u128 num, den, ulp, rem;   /* rem: num - qt den */
+    uint64_t qt;               /* num / den, truncated: the first 17 digits */
+    int x, m_even, half_below;
+} scaled_v;
+
+/* The 17 significant digits of v > 0, correctly rounded (what "%.16e" prints), into d17, and
+ * v scaled exactly into *sv, by integer arithmetic: v = m 2^e (m < 2^53) times 10^k is num /
+ * den with integers below 2^127 when 1e-6 <= v < 1e38 (then |k| <= 22, 10^22 < 2^74).
+ * 0 when v is outside that range or the digits after the 17th are exactly half (a tie:
+ * glibc's rounding rule decides there, so the caller converts with snprintf). */
+static int digits17(double v, char d17[17], scaled_v *sv)
+{
+    if (!(v >= 1e-6 && v < 1e38)) return 0;
+    int e2;
+    uint64_t m = (uint64_t)ldexp(frexp(v, &e2), 53);   /* exact: v = m 2^(e2 - 53) */
+    int e = e2 - 53;
+    /* v in [2^(e2-1), 2^e2): log10 v in [(e2-1) log10 2, e2 log10 2), so this is floor(log10 v)
+     * or one less: corrected below */
+    int x = (int)floor((e2 - 1) * 0.30102999566398120);
+    static const uint64_t p10s[20] = {1ULL, 10ULL, 100ULL, 1000ULL, 10000ULL, 100000ULL, 1000000ULL, 10000000ULL,
+                                      100000000ULL, 1000000000ULL, 10000000000ULL, 100000000000ULL,
+                                      1000000000000ULL, 10000000000000ULL, 100000000000000ULL,
+                                      1000000000000000ULL, 10000000000000000ULL, 100000000000000000ULL,
+                                      1000000000000000000ULL, 10000000000000000000ULL};
+    for (int tries = 0; tries < 4; tries++) {
+        int k = 16 - x, ak = k < 0 ? -k : k;
+        if (ak > 22) return 0;
+        u128 p10 = ak < 20 ? (u128)p10s[ak] : (u128)p10s[19] * p10s[ak - 19], num, den, ulp, q, rem;
+        if (k >= 0) {   /* v 10^k = m 10^k 2^e */
+            num = (u128)m * p10;                       /* < 2^53 2^74 */
+            if (e >= 0) {                              /* v >= 2^52: e <= 4 while v < 1e17 (k >= 0) */
+                if (e > 40) return 0;
+                num <<= e; den = 1; ulp = p10 << e;
+                q = num; rem = 0;
+            } else {
+                if (-e > 126) return 0;
+                den = (u128)1 << -e; ulp = p10;
+                q = num >> -e; rem = num & (den - 1);
+            }
+        } else {        /* v >= 1e17 > 2^53: the integer m 2^e < 2^127 (e <= 74) over 10^-k */
+            if (e < 0 || e > 74) return 0;
+            num = (u128)m << e; den = p10; ulp = (u128)1 << e;
+            q = num / den; rem = num % den;
+        }
+        if (q < (u128)10000000000000000ULL) { x--; continue; }
+        if (q >= (u128)100000000000000000ULL) { x++; continue; }
+        uint64_t qt = (uint64_t)q;
+        /* to nearest: rem / den against 1/2 (exactly half: the caller's snprintf) */
+        u128 twice = rem << 1;                         /* rem < den <= 2^126 */
+        if (twice == den) return 0;
+        if (twice > den) q++;
+        int xr = x;
+        if (q == (u128)100000000000000000ULL) { q = 10000000000000000ULL; xr++; }   /* 9.99..95 -> 10.0 */
+        uint64_t u = (uint64_t)q;
+        for (int i = 16; i >= 0; i--) { d17[i] = (char)('0' + u % 10); u /= 10; }
+        *sv = (scaled_v){num, den, ulp, rem, qt, x, (m & 1) == 0, m == (1ULL << 52)};
+        if (xr != x) return 0;   /* 17 nines rounded up a decade: rare, the caller's snprintf keeps it simple */
+        return 1;
+    }
+    return 0;
+}
+
+/* Does the decimal of p digits dig, exponent xr, read back as the v of sv (strtod's rule:
+ * the nearest double, ties to the even mantissa)? Exactly, in sv's integers: the decimal
+ * scaled by 10^k is c (an integer below 10^17 + 1), v's rounding interval around num / den
+ * is half an ulp above and half (a quarter when v is a power of two) below. */
+static int reads_back(const scaled_v *sv, const char *dig, int p, int xr)
+{
+    uint64_t c = 0;   /* <= 10^17 < 2^57 */
+    for (int i = 0; i < p; i++) c = c * 10u + (uint64_t)(dig[i] - '0');
+    for (int i = p; i < 17 + (xr - sv->x); i++) c *= 10u;
+    u128 cd = (u128)c * sv->den;   /* within 101 den of num (< 2^127): no overflow */
+    int above = cd > sv->num;
+    u128 d4 = (above ? cd - sv->num : sv->num - cd) << 2, lim = above || !sv->half_below ? sv->ulp << 1 : sv->ulp;
+    return d4 < lim || (d4 == lim && sv->m_even);
+}
+
+/* The p digits (p = 15 or 16) of sv's value correctly rounded, into dig, the exponent into
+ * *xr: its first 17 digits qt and the rest rem / den give the digits dropped exactly, against
+ * half a unit of the p-th place. 0 when exactly half (glibc's rule decides: the caller's
+ * snprintf). */
+static int exact_digits(const scaled_v *sv, int p, char *dig, int *xr)
+{
+    uint64_t unit = p == 15 ? 100 : 10, t = sv->qt / unit, r = sv->qt % unit;
+    u128 dropped = (u128)r * sv->den + sv->rem, half = (u128)(unit / 2) * sv->den;   /* < 2^81 */
+    if (dropped == half) return 0;
+    if (dropped > half) t++;
+    *xr = sv->x;
+    if (t == (p == 15 ? 1000000000000000ULL : 10000000000000000ULL)) { t /= 10; (*xr)++; }   /* 9.9..9 -> 10.0 */
+    for (int i = p - 1; i >= 0; i--) { dig[i] = (char)('0' + t % 10); t /= 10; }
+    return 1;
+}
+
+/* The p digits (p = 15 or 16) rounded from the 17 digits d17 into dig, the exponent into
+ * *xr; 0 when the digits dropped are exactly half a unit of the kept last place ("50" for
+ * 15, "5" for 16): the 17 digits may then have been rounded up or down to that half, so only
+ * a direct conversion tells. */
+static int round_digits(const char *d17, int x, int p, char *dig, int *xr)
+{
+    if (p == 15 ? d17[15] == '5' && d17[16] == '0' : d17[16] == '5') return 0;
+    memcpy(dig, d17, (size_t)p);
+    *xr = x;
+    if (d17[p] >= '5') { /* round up, carrying */
+        int k = p - 1;
+        while (k >= 0 && dig[k] == '9') dig[k--] = '0';
+        if (k >= 0) dig[k]++;
+        else { dig[0] = '1'; (*xr)++; }   /* 9.99..9 -> 10.0..0: one decade up */
+    }
+    return 1;
+}
+
+/* The text "%.*g" with the fewest of 15, 16 or 17 significant digits that strtod reads back
+ * as v (17 always do, IEEE 754 binary64) for a finite v other than 0, from its 17 digits
+ * (digits17, or one "%.16e", correctly rounded by glibc's printf, outside digits17's range)
+ * and the 16 and 15 digit candidates rounded from them, each checked: exactly in integers
+ * where digits17 gave the digits (reads_back, strtod's own rule), else by strtod; so the text
+ * round-trips by construction. 16 digits are tried first: if the 15 digit text reads back,
+ * the 16 digit one, at least as close to v (the nearest 16 digit decimal), reads back too,
+ * unless v is a power of two (its rounding interval reaches half as far below as above: the
+ * 15 digit text above v may read back where the 16 digit one below does not); so when 16
+ * fail, 17 it is, without trying 15, but for powers of two. The result is the text of the search
+ * "%.15g", "%.16g", "%.17g" it replaces (tests/common/test_json.c: over 100k values against
+ * that search), without its up to three conversions and strtod calls (callgrind: ~7.7k
+ * instructions a number before). */
+static int num_text(char *b, size_t cap, double v)
+{
+    char b16[40], d17[17], dig[17];
+    int neg = v < 0, x, xr;
+    scaled_v sv;
+    int exact = digits17(neg ? -v : v, d17, &sv);
+    if (exact) x = sv.x;
+    else {
+        char e[40];
+        snprintf(e, sizeof e, "%.16e", neg ? -v : v);   /* d.dddddddddddddddde[+-]X.. */
+        d17[0] = e[0];
+        memcpy(d17 + 1, e + 2, 16);
+        x = atoi(e + 19);
+    }
+    /* 16 digits, then 15: each text rounded from the 17 digits and checked exactly (sv) or
+     * by strtod, or at a half unit converted directly and checked by strtod */
+    int n16, ok;
+    if (exact ? exact_digits(&sv, 16, dig, &xr) : round_digits(d17, x, 16, dig, &xr)) {
+        n16 = g_text(b16, neg, dig, 16, xr);
+        ok = exact ? reads_back(&sv, dig, 16, xr) : strtod(b16, NULL) == v;
+    } else {
+        n16 = snprintf(b16, sizeof b16, "%.16g", v);
+        ok = strtod(b16, NULL) == v;
+    }
+    int e2, pow2 = frexp(v, &e2) == (neg ? -0.5 : 0.5); /* the gap below a power of two is half the gap above */
+    if (!ok && !pow2) return g_text(b, neg, d17, 17, x);
+    int ok16 = ok, n;
+    if (exact ? exact_digits(&sv, 15, dig, &xr) : round_digits(d17, x, 15, dig, &xr)) {
+        n = g_text(b, neg, dig, 15, xr);
+        if (!strcmp(b, b16)) ok = ok16;   /* the same text: the 16th digit a 0 */
+        else ok = exact ? reads_back(&sv, dig, 15, xr) : strtod(b, NULL) == v;
+    } else {
+        n = snprintf(b, cap, "%.15g", v);
+        ok = strtod(b, NULL) == v;
+    }
+    if (ok) return n;
+    if (!ok16) return g_text(b, neg, d17, 17, x);
+    memcpy(b, b16, (size_t)n16 + 1);
+    return n16;
+}
+
+/* The decimal text of v at b (what "%lld" prints; b holds 21 characters or more): its length. */
+static int int_text(char *b, long long v)
+{
+    char t[24];
+    int n = 0, k = 0;
+    unsigned long long u = v < 0 ? 0ULL - (unsigned long long)v : (unsigned long long)v;
+    do { t[k++] = (char)('0' + u % 10); u /= 10; } while (u);
+    if (v < 0) b[n++] = '-';
+    while (k) b[n++] = t[--k];
+    b[n] = '\0';
+    return n;
+}
+
 /* Round-trip exact: the fewest of 15, 16 or 17 significant digits that strtod reads back as
  * the same double (17 always do, IEEE 754 binary64), so a value written and read again (the
  * coupler's progress.json: time_s, dt_next_s) continues exactly, and short values stay short. */
@@ -136,18 +356,20 @@ void cm_json_num(cm_json *j, const char *key, double v)
     int n;
     if (v == floor(v) && fabs(v) < 1e15) {
         /* a whole number below 10^15 is exact in binary64 and in 15 digits: what %.15g
-         * prints for it, without the round trip's search */
-        n = snprintf(b, sizeof b, "%.0f", v);
+         * prints for it, without the round trip's search (its integer's digits) */
+        n = int_text(b, (long long)v);
     } else {
-        for (int digits = 15; digits <= 17; digits++) {
-            n = snprintf(b, sizeof b, "%.*g", digits, v);
-            if (strtod(b, NULL) == v) break;
-        }
+        n = num_text(b, sizeof b, v);
     }
     put_raw(j, b, n > 0 ? (size_t)n : 0);
 }
 
-void cm_json_int(cm_json *j, const char *key, long v) { member(j, key); put(j, "%ld", v); }
+void cm_json_int(cm_json *j, const char *key, long v)
+{
+    member(j, key);
+    char b[24];
+    put_raw(j, b, (size_t)int_text(b, v));
+}
 void cm_json_bool(cm_json *j, const char *key, int v) { member(j, key); put_raw(j, v ? "true" : "false", v ? 4 : 5); }
 void cm_json_null(cm_json *j, const char *key) { member(j, key); put_raw(j, "null", 4); }
 void cm_json_str(cm_json *j, const char *key, const char *v) { member(j, key); put_string(j, v ? v : ""); }
