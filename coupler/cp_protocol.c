@@ -552,7 +552,9 @@ int cp_protocol_mech_run(cp_protocol *pr, const char *out, const char *log, cp_p
 {
     char js[CP_PATHN];
     cp_sfmt(js, sizeof js, "%s/summary.json", out);
-    ex_argv v = {.argc = 5, .argv = {pr->mechsim, "run", pr->scene, "--out", (char *)out, NULL}};
+    /* --no-sync: the step-0 checkpoint makes durable the files progress.json names (the SAV's
+     * copy in mech/, the mech_to_flow file); mech0/ itself needs no fsync */
+    ex_argv v = {.argc = 6, .argv = {pr->mechsim, "run", pr->scene, "--out", (char *)out, "--no-sync", NULL}};
     cp_call_info ci;
     memset(&ci, 0, sizeof ci);
     acc->mech_calls++;

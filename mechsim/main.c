@@ -39,12 +39,13 @@ static const char *USAGE =
     "exit codes: 0 ok, 2 bad input, 3 no equilibrium (collapse), 1 other failures\n";
 
 static const char *RUN_HELP =
-    "usage: mechsim run SCENE --out DIR\n"
+    "usage: mechsim run SCENE --out DIR [--no-sync]\n"
     "Builds the mechanical model from the scene's [mesh], [mechanics], [mech_material LABEL],\n"
     "[mech_boundary LABEL] and [mech_initial] sections, sets the initial stress, solves to\n"
     "equilibrium (Newton, unbalanced-force ratio target) and writes DIR/results.h5 (+ .xmf),\n"
     "DIR/mech.sav and DIR/summary.json. A collapse writes the summary (status failed) and\n"
-    "results of the last equilibrium, no SAV, and exits 3.\n";
+    "results of the last equilibrium, no SAV, and exits 3. --no-sync: the files atomic but not\n"
+    "fsynced (the coupler's step 0: its checkpoint makes durable what it names).\n";
 
 static const char *BATCH_HELP =
     "usage: mechsim batch FILE [--summary PATH] [--no-sync] [--brief]\n"
@@ -105,8 +106,10 @@ static int cmd_run(int argc, char **argv)
 {
     if (has_help(argc, argv)) { fputs(RUN_HELP, stdout); return 0; }
     const char *scene = NULL, *out = NULL;
+    int no_sync = 0;
     for (int i = 2; i < argc; i++) {
         if (!strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
+        else if (!strcmp(argv[i], "--no-sync")) no_sync = 1;
         else if (argv[i][0] == '-' || scene) {
             fprintf(stderr, "mechsim run: unexpected argument '%s'\n%s", argv[i], RUN_HELP);
             return 2;
@@ -120,7 +123,7 @@ static int cmd_run(int argc, char **argv)
     if (rc != CM_OK) return fail(rc, "run");
     /* the program's fault-injection table (tests), read once: HBSIM_FAULT (common/fault.h) */
     cm_fault *fault = cm_fault_from_env();
-    const cm_io io = {1, fault};
+    const cm_io io = {!no_sync, fault};
     ms_model_set_fault(m, fault);
     rc = cm_mkdir_p(out);
     if (rc != CM_OK) { ms_model_free(m); return fail(rc, "run"); }
