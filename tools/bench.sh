@@ -405,9 +405,12 @@ echo "   after: every step commits by rename, a durable checkpoint (fsyncs) ever
 echo "   of wall and at the last step; durable: the same binaries with a checkpoint every step."
 echo "   after: the candidates pass over the workers' sockets as exchange blocks (keep_iterations = accepted);"
 echo "   on a loaded machine wall time follows cpu_s times load / cores, so compare cpu_s; spawn in persistent"
-echo "   mode is the two wake-ups of a round trip plus the worker's summary writing (after its wall_s is taken)."
-echo "   after (session 9 on): an accepted step's commit runs while the next call's worker computes; the part"
-echo "   not waited on is summary.json's wall_s.io_overlapped, outside io and total."
+echo "   mode is the two wake-ups of a round trip plus, before session 12, the worker's frame and summary work"
+echo "   in memory (since: its reply \`ok T_S\` gives its own time on the call, the part beyond its summary's"
+echo "   wall_s is other; +other % is unmoved by it)."
+echo "   after (session 9 on): an accepted step's commit runs while the next call's worker computes (session 12:"
+echo "   on the coupler's job thread, with the calls' summaries parsed there); the part not waited on is"
+echo "   summary.json's wall_s.io_overlapped and other_overlapped, outside io, other and total."
 
 echo
 echo "== coupler: report scene (cases/report-10x20.ini), Jacobian, persistent workers, by acceleration"
