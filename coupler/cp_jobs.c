@@ -58,7 +58,7 @@ int cp_jobs_create(cp_jobs **out)
     return CM_OK;
 }
 
-/* Run one job (on whichever thread), its outcome recorded under mu. */
+/* Run one job on the thread, its outcome recorded under mu. */
 static void run_job(cp_jobs *j, job *jb)
 {
     cp_jobs_tally t;
@@ -67,14 +67,14 @@ static void run_job(cp_jobs *j, job *jb)
     cm_error_clear();
     int rc = jb->fn(jb->ctx, &t);
     double w = cm_wall_s() - t0;
-    if (j->up) pthread_mutex_lock(&j->mu);
+    pthread_mutex_lock(&j->mu);
     j->wall[jb->kind ? 1 : 0] += w;
     tally_add(&j->tally, &t);
     if (rc && !j->rc) {
         j->rc = rc;
         cp_sfmt(j->msg, sizeof j->msg, "%s", cm_error_msg());
     }
-    if (j->up) pthread_mutex_unlock(&j->mu);
+    pthread_mutex_unlock(&j->mu);
     free(jb);
 }
 
@@ -122,33 +122,41 @@ static int start(cp_jobs *j)
 
 int cp_jobs_add(cp_jobs *j, int kind, int (*fn)(void *ctx, cp_jobs_tally *out), void *ctx)
 {
-    job *jb = malloc(sizeof *jb);
     j->added++;
-    if (!jb || !start(j)) {
-        /* no queue to be had: the job now (its ctx is still the job's to free) */
-        if (!jb) {
-            cp_jobs_tally t;
-            tally_zero(&t);
-            int rc = fn(ctx, &t);
-            tally_add(&j->tally, &t);
-            if (rc && !j->rc) {
-                j->rc = rc;
-                cp_sfmt(j->msg, sizeof j->msg, "%s", cm_error_msg());
-            }
-            return 1;
-        }
+    job *jb = malloc(sizeof *jb);
+    if (jb && start(j)) {
         *jb = (job){kind, fn, ctx, NULL};
-        run_job(j, jb);
-        return 1;
+        pthread_mutex_lock(&j->mu);
+        if (j->tail) j->tail->next = jb;
+        else j->head = jb;
+        j->tail = jb;
+        pthread_cond_broadcast(&j->cv);
+        pthread_mutex_unlock(&j->mu);
+        return 0;
     }
-    *jb = (job){kind, fn, ctx, NULL};
-    pthread_mutex_lock(&j->mu);
-    if (j->tail) j->tail->next = jb;
-    else j->head = jb;
-    j->tail = jb;
-    pthread_cond_broadcast(&j->cv);
-    pthread_mutex_unlock(&j->mu);
-    return 0;
+    /* no queue to be had: the job now, on this thread, after those queued before it (the
+     * order is the contract); its ctx is still the job's to free */
+    if (j->up) {
+        pthread_mutex_lock(&j->mu);
+        while (j->head || j->running) pthread_cond_wait(&j->cv, &j->mu);
+        pthread_mutex_unlock(&j->mu);
+    }
+    cp_jobs_tally t;
+    tally_zero(&t);
+    double t0 = cm_wall_s();
+    cm_error_clear();
+    int rc = fn(ctx, &t);
+    double w = cm_wall_s() - t0;
+    if (j->up) pthread_mutex_lock(&j->mu);
+    j->wall[kind ? 1 : 0] += w;
+    tally_add(&j->tally, &t);
+    if (rc && !j->rc) {
+        j->rc = rc;
+        cp_sfmt(j->msg, sizeof j->msg, "%s", cm_error_msg());
+    }
+    if (j->up) pthread_mutex_unlock(&j->mu);
+    free(jb);
+    return 1;
 }
 
 int cp_jobs_pending(const cp_jobs *j) { return j && j->added > 0; }

@@ -501,8 +501,10 @@ static int launch(cp_protocol *pr, const ex_argv *v, const char *log, const char
         if (!st) return cm_error_set_at(__FILE__, __LINE__, CM_ERR_IO, "%s replied ok without its summary (log %s)", who, log);
         char src[160];
         cp_sfmt(src, sizeof src, "%s's summary of call %ld", who, wk->call);
-        sum_job *sj = pr->defer_sum && keep >= 0 ? malloc(sizeof *sj) : NULL;
-        if (sj) { /* parsed and accounted on the job thread (the caller skips its accounting) */
+        if (pr->defer_sum && keep >= 0) { /* parsed and accounted on the job thread (the caller skips its accounting) */
+            sum_job *sj = malloc(sizeof *sj);
+            /* (never parsed here instead: the jobs own sum_doc and sum_text until the flush) */
+            if (!sj) { free(st); return cm_error_set_at(__FILE__, __LINE__, CM_ERR_NOMEM, "out of memory"); }
             *sj = (sum_job){pr, st, sl, keep, res.wall_s, res.worker_wall_s, "", "", ""};
             cp_sfmt(sj->src, sizeof sj->src, "%s", src);
             cp_sfmt(sj->who, sizeof sj->who, "%s", who);
