@@ -79,6 +79,9 @@ typedef struct {
      * mech_to_flow blocks, the relaxed copy, the accepted step's mech_to_flow (NULL: read
      * from its file first) and the block the next flow call takes (one of those) */
     ex_xblock *b_f2m, *b_m2f, *b_rel, *b_acc;
+    /* the accepted steps' two exchange files kept open in memory from one commit to the next
+     * (exchange/writer.h ex_writer_open_kept; used by the commit only) */
+    ex_writer_keep *keep_f2m, *keep_m2f;
     const ex_xblock *b_in;
     /* the accepted step's commit, run on the protocol's job thread while the loop goes on
      * with the next step's calls (accept_step, commit_rest; cp_protocol_overlap_set): the job
@@ -666,8 +669,8 @@ static int commit_rest(cp_ctx *x)
         const cm_io cand = {0, NULL};
         rc = cp_iter_path(x->run, n, k, 0, "flow_to_mech", f2m, sizeof f2m);
         if (!rc) rc = cp_iter_path(x->run, n, k, 0, "mech_to_flow", m2f, sizeof m2f);
-        if (!rc && x->pend.f2m) rc = ex_xblock_write_file(x->pend.f2m, f2m, &cand);
-        if (!rc && x->pend.m2f) rc = ex_xblock_write_file(x->pend.m2f, m2f, &cand);
+        if (!rc && x->pend.f2m) rc = ex_xblock_write_file_kept(x->pend.f2m, f2m, &cand, x->keep_f2m);
+        if (!rc && x->pend.m2f) rc = ex_xblock_write_file_kept(x->pend.m2f, m2f, &cand, x->keep_m2f);
     }
     ex_xblock_free(x->pend.f2m);
     x->pend.f2m = NULL;
@@ -864,6 +867,12 @@ static int alloc_arrays(cp_ctx *x)
 
 static void ctx_free(cp_ctx *x)
 {
+    /* first: a commit still queued runs (and ends) before what it reads is freed */
+    cp_protocol_free(x->pr); /* stops the workers */
+    x->pr = NULL;
+    ex_writer_keep_free(x->keep_f2m);
+    ex_writer_keep_free(x->keep_m2f);
+    x->keep_f2m = x->keep_m2f = NULL;
     double *arr[] = {x->f_p, x->f_pa, x->f_pg, x->f_t, x->f_sa, x->f_sg, x->f_sh, x->f_si,
                      x->m_phi, x->m_cfs, x->x_in, x->p_prev, x->phi_out_prev, x->ts_p1, x->ts_p2,
                      x->mp_in, x->mp_out, x->st_phi, x->st_p, x->pr_phi, x->pr_p};
@@ -877,8 +886,6 @@ static void ctx_free(cp_ctx *x)
     ex_xblock_free(x->b_m2f);
     ex_xblock_free(x->b_rel);
     ex_xblock_free(x->b_acc);
-    cp_protocol_free(x->pr); /* stops the workers */
-    x->pr = NULL;
     cp_config_free(&x->cfg);
     cp_rundir_free(x->rd); /* releases the lock */
     x->rd = NULL;
@@ -1063,6 +1070,12 @@ static cp_ctx *ctx_new(const char *run_dir, int quiet)
     x->quiet = quiet;
     cp_sfmt(x->run, sizeof x->run, "%s", run_dir);
     if (cp_rundir_create(x->run, &x->rd) != CM_OK) { free(x); return NULL; }
+    if (ex_writer_keep_create(&x->keep_f2m) != CM_OK || ex_writer_keep_create(&x->keep_m2f) != CM_OK) {
+        ex_writer_keep_free(x->keep_f2m);
+        cp_rundir_free(x->rd);
+        free(x);
+        return NULL;
+    }
     rel(x, "scene.ini", x->scene, sizeof x->scene); /* the copy every child reads */
     return x;
 }

@@ -37,6 +37,8 @@ hid_t ex_h5_create_mem(const char *path);
 /* Flush and close the in-memory file f (every object in it closed) and hand back its bytes
  * (malloc'ed, caller frees): what H5Fcreate on disk would have left in the file. */
 int ex_h5_take_image(hid_t f, const char *file, void **buf, size_t *len);
+/* The same image, f left open (flushed) for more writes (a kept writer: exchange/writer.c). */
+int ex_h5_copy_image(hid_t f, const char *file, void **buf, size_t *len);
 
 /* Record CM_ERR_IO "cannot write FILE: REASON (WHAT)" for a failed HDF5 write and return it:
  * REASON is the OS's (strerror of the errno HDF5's driver saw, "No space left on device"),
@@ -75,6 +77,9 @@ int ex_h5_attr_put_str(hid_t obj, const char *file, const char *name, const char
 int ex_h5_attr_put_i64(hid_t obj, const char *file, const char *name, int64_t v);
 int ex_h5_attr_put_i32(hid_t obj, const char *file, const char *name, int32_t v);
 int ex_h5_attr_put_f64(hid_t obj, const char *file, const char *name, double v);
+/* Overwrite the value of obj's existing attribute name (same type and shape; mtype the
+ * memory type of v). */
+int ex_h5_attr_set_num(hid_t obj, const char *file, const char *name, hid_t mtype, const void *v);
 int ex_h5_attr_put_i32v(hid_t obj, const char *file, const char *name, const int32_t *v, int n);
 /* Missing or of the wrong class -> CM_ERR_FORMAT "FILE: OBJ: attribute NAME ...". */
 int ex_h5_attr_get_str(hid_t obj, const char *file, const char *objpath, const char *name,

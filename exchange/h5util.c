@@ -259,6 +259,24 @@ hid_t ex_h5_create_mem(const char *path)
     return f;
 }
 
+int ex_h5_copy_image(hid_t f, const char *file, void **buf, size_t *len)
+{
+    *buf = NULL;
+    *len = 0;
+    if (H5Fflush(f, H5F_SCOPE_GLOBAL) < 0) return ex_h5_write_failed(file, "flushing in memory");
+    ssize_t n = H5Fget_file_image(f, NULL, 0);
+    void *b = n > 0 ? malloc((size_t)n) : NULL;
+    if (n <= 0 || !b || H5Fget_file_image(f, b, (size_t)n) != n) {
+        int rc = b || n <= 0 ? ex_h5_write_failed(file, "taking its image")
+                             : cm_error_set_at(__FILE__, __LINE__, CM_ERR_NOMEM, "out of memory writing %s", file);
+        free(b);
+        return rc;
+    }
+    *buf = b;
+    *len = (size_t)n;
+    return CM_OK;
+}
+
 int ex_h5_take_image(hid_t f, const char *file, void **buf, size_t *len)
 {
     *buf = NULL;
@@ -308,6 +326,21 @@ static int attr_put(hid_t obj, const char *file, const char *name, hid_t ftype, 
     if (H5Aexists(obj, name) > 0) H5Adelete(obj, name);
     hid_t a = H5Acreate2(obj, name, ftype, space, H5P_DEFAULT, H5P_DEFAULT);
     herr_t w = a >= 0 ? H5Awrite(a, mtype, buf) : -1;
+    if (a >= 0) H5Aclose(a);
+    if (w < 0) {
+        char what[160];
+        snprintf(what, sizeof what, "attribute %s", name);
+        return ex_h5_write_failed(file, what);
+    }
+    return CM_OK;
+}
+
+int ex_h5_attr_set_num(hid_t obj, const char *file, const char *name, hid_t mtype, const void *v)
+{
+    /* an attribute of the file's own making (a kept writer: exchange/writer.c), overwritten in
+     * place: its type and shape stay, so the object header keeps its size */
+    hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+    herr_t w = a >= 0 ? H5Awrite(a, mtype, v) : -1;
     if (a >= 0) H5Aclose(a);
     if (w < 0) {
         char what[160];

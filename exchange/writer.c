@@ -10,9 +10,23 @@
 #include "common/status.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#define KEEP_MAX 256 /* fields of a kept file (exchange/xblock.h EX_XBLOCK_MAX_FIELDS) */
+
+/* A file kept open in memory after its commit (ex_writer_open_kept): its layout (header
+ * strings and sizes, the fields in the order they were put) and its datasets. */
+struct ex_writer_keep {
+    hid_t file, gcell, gnode;
+    ex_header h;
+    int nf;
+    char names[KEEP_MAX][64];
+    int64_t rows[KEEP_MAX];
+    hid_t dset[KEEP_MAX];
+};
 
 struct ex_writer {
     char path[4096];
@@ -22,11 +36,39 @@ struct ex_writer {
     cm_io io;            /* the caller's options (durability, faults) */
     int failed;          /* a put failed: the file is incomplete and must not be published */
     char why[1024];      /* the first failure's message, repeated by commit */
+    ex_writer_keep *keep; /* ex_writer_open_kept: the file goes to (or came from) keep */
+    int reuse;           /* the file is keep's: puts overwrite its datasets, in its order */
+    int nput;
 };
 
 /* Close every object, then the in-memory file; keep: hand back its image (*img, *len). */
+static void keep_drop(ex_writer_keep *k);
+
 static int writer_close_h5(ex_writer *w, int keep, void **img, size_t *len)
 {
+    if (w->keep) {
+        /* a kept writer: the image copied, the file kept open for the next one (dropped on a
+         * failure: the next starts afresh) */
+        int rc = keep && !w->failed ? ex_h5_copy_image(w->file, w->path, img, len) : CM_ERR_IO;
+        if (!keep || rc != CM_OK) {
+            if (w->reuse) keep_drop(w->keep);
+            else {
+                for (int i = 0; i < w->keep->nf; i++) H5Dclose(w->keep->dset[i]);
+                w->keep->nf = 0;
+                if (w->gcell >= 0) H5Gclose(w->gcell);
+                if (w->gnode >= 0) H5Gclose(w->gnode);
+                if (w->file >= 0) H5Fclose(w->file);
+            }
+            H5Eclear2(H5E_DEFAULT);
+        } else if (!w->reuse) { /* the new file is keep's from now on */
+            w->keep->file = w->file;
+            w->keep->gcell = w->gcell;
+            w->keep->gnode = w->gnode;
+            w->keep->h = w->h;
+        }
+        w->file = w->gcell = w->gnode = H5I_INVALID_HID;
+        return keep ? rc : CM_OK;
+    }
     int bad = 0;
     if (w->gcell >= 0 && H5Gclose(w->gcell) < 0) bad = 1;
     if (w->gnode >= 0 && H5Gclose(w->gnode) < 0) bad = 1;
@@ -79,6 +121,135 @@ int ex_writer_open(const char *path, const ex_header *h, const cm_io *io, ex_wri
     return CM_OK;
 }
 
+/* A field of a new kept file: its dataset kept open for the next file's put. */
+static int keep_add(ex_writer *w, const ex_field_desc *f, int64_t n_rows)
+{
+    ex_writer_keep *k = w->keep;
+    hid_t d = k->nf < KEEP_MAX && strlen(f->name) < sizeof k->names[0]
+                  ? H5Dopen2(f->location == EX_NODE ? w->gnode : w->gcell, f->name, H5P_DEFAULT)
+                  : H5I_INVALID_HID;
+    if (d < 0) { /* not keepable: this file is written, the next made afresh */
+        H5Eclear2(H5E_DEFAULT);
+        w->keep = NULL;
+        for (int i = 0; i < k->nf; i++) H5Dclose(k->dset[i]);
+        k->nf = 0;
+        return CM_OK;
+    }
+    snprintf(k->names[k->nf], sizeof k->names[0], "%s", f->name);
+    k->rows[k->nf] = n_rows;
+    k->dset[k->nf++] = d;
+    return CM_OK;
+}
+
+/* A put into the kept file: the next field of its layout, overwritten in place (checked as
+ * a new one is: its values finite; the fault site "h5write" hit once). */
+static int reuse_put(ex_writer *w, const ex_field_desc *f, const void *values, int64_t n_rows)
+{
+    ex_writer_keep *k = w->keep;
+    int i = w->nput;
+    if (i >= k->nf || strcmp(k->names[i], f->name) || k->rows[i] != n_rows)
+        CM_FAIL(CM_ERR_INTERNAL, "%s: field '%s' is not the kept file's field %d", w->path, f->name, i);
+    size_t count = (size_t)n_rows * (size_t)f->ncomp;
+    if (f->dtype == EX_FLOAT64) {
+        const double *v = values;
+        for (size_t j = 0; j < count; j++)
+            if (!isfinite(v[j]))
+                CM_FAIL(CM_ERR_NUMERIC, "%s: field '%s': non-finite value %g at row %zu", w->path, f->name, v[j],
+                        j / (size_t)f->ncomp);
+    }
+    if (count && !values) CM_FAIL(CM_ERR_INPUT, "%s: field '%s': no data", w->path, f->name);
+    if (cm_fault_hit(w->io.fault, "h5write")) CM_FAIL(CM_ERR_IO, "cannot write %s: injected fault (field '%s')", w->path, f->name);
+    hid_t mt = f->dtype == EX_INT32 ? H5T_NATIVE_INT32 : H5T_NATIVE_DOUBLE;
+    if (count && H5Dwrite(k->dset[i], mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, values) < 0) {
+        char what[256];
+        snprintf(what, sizeof what, "field '%s' (kept file)", f->name);
+        return ex_h5_write_failed(w->path, what);
+    }
+    w->nput++;
+    return CM_OK;
+}
+
+int ex_writer_keep_create(ex_writer_keep **out)
+{
+    *out = calloc(1, sizeof **out);
+    if (!*out) CM_FAIL(CM_ERR_NOMEM, "out of memory");
+    (*out)->file = (*out)->gcell = (*out)->gnode = H5I_INVALID_HID;
+    return CM_OK;
+}
+
+static void keep_drop(ex_writer_keep *k)
+{
+    for (int i = 0; i < k->nf; i++) H5Dclose(k->dset[i]);
+    k->nf = 0;
+    if (k->gcell >= 0) H5Gclose(k->gcell);
+    if (k->gnode >= 0) H5Gclose(k->gnode);
+    if (k->file >= 0) H5Fclose(k->file);
+    k->file = k->gcell = k->gnode = H5I_INVALID_HID;
+    H5Eclear2(H5E_DEFAULT);
+}
+
+void ex_writer_keep_free(ex_writer_keep *k)
+{
+    if (!k) return;
+    keep_drop(k);
+    free(k);
+}
+
+/* Whether k's file has the layout of a file with header h and fields names[0..nf). */
+static int keep_fits(const ex_writer_keep *k, const ex_header *h, int nf, const char *const *names)
+{
+    if (k->file < 0 || k->nf != nf || strcmp(k->h.kind, h->kind) || strcmp(k->h.producer, h->producer) ||
+        strcmp(k->h.scene, h->scene) || strcmp(k->h.scheme, h->scheme) || strcmp(k->h.stress_sign, h->stress_sign) ||
+        k->h.n_cells != h->n_cells || k->h.n_nodes != h->n_nodes)
+        return 0;
+    for (int i = 0; i < nf; i++) if (strcmp(k->names[i], names[i])) return 0;
+    return 1;
+}
+
+int ex_writer_open_kept(ex_writer_keep *k, const char *path, const ex_header *h, const cm_io *io, int nf,
+                        const char *const *names, ex_writer **out)
+{
+    *out = NULL;
+    if (!k) return ex_writer_open(path, h, io, out);
+    if (!keep_fits(k, h, nf, names)) {
+        keep_drop(k); /* another layout: a new file, kept after its commit */
+        CM_TRY(ex_writer_open(path, h, io, out));
+        (*out)->keep = k;
+        return CM_OK;
+    }
+    CM_TRY(ex_header_check(h, path));
+    ex_writer *w = calloc(1, sizeof *w);
+    if (!w) CM_FAIL(CM_ERR_NOMEM, "out of memory opening %s", path);
+    w->h = *h;
+    w->io = io ? *io : (cm_io){1, NULL};
+    w->keep = k;
+    w->reuse = 1;
+    if (snprintf(w->path, sizeof w->path, "%s", path) >= (int)sizeof w->path) {
+        free(w);
+        CM_FAIL(CM_ERR_INPUT, "path too long: %s", path);
+    }
+    int rc = cm_atomic_tmpname(path, w->tmp, sizeof w->tmp);
+    if (rc == CM_OK) rc = ex_mkdir_parent(path);
+    /* what changes from one file of a layout to the next: the root's step and time */
+    int64_t step = h->step;
+    int32_t it = h->iteration;
+    if (rc == CM_OK) rc = ex_h5_attr_set_num(k->file, path, "step", H5T_NATIVE_INT64, &step);
+    if (rc == CM_OK) rc = ex_h5_attr_set_num(k->file, path, "iteration", H5T_NATIVE_INT32, &it);
+    if (rc == CM_OK) rc = ex_h5_attr_set_num(k->file, path, "time_s", H5T_NATIVE_DOUBLE, &h->time_s);
+    if (rc == CM_OK) rc = ex_h5_attr_set_num(k->file, path, "dt_s", H5T_NATIVE_DOUBLE, &h->dt_s);
+    if (rc != CM_OK) {
+        keep_drop(k);
+        free(w);
+        return rc;
+    }
+    w->file = k->file;
+    w->gcell = k->gcell;
+    w->gnode = k->gnode;
+    k->h = *h;
+    *out = w;
+    return CM_OK;
+}
+
 static int writer_put(ex_writer *w, const char *name, const void *values, int64_t n_rows,
                       ex_dtype dtype)
 {
@@ -94,8 +265,13 @@ static int writer_put(ex_writer *w, const char *name, const void *values, int64_
     if (n_rows != want)
         CM_FAIL(CM_ERR_INPUT, "%s: field '%s' given %lld rows, header says %lld %ss", w->path,
                 name, (long long)n_rows, (long long)want, ex_location_name(f->location));
-    int rc = ex_h5_write_field_mem(f->location == EX_NODE ? w->gnode : w->gcell, w->path,
-                               f->location == EX_NODE ? "/node" : "/cell", f, values, n_rows, w->io.fault);
+    int rc;
+    if (w->reuse) rc = reuse_put(w, f, values, n_rows);
+    else {
+        rc = ex_h5_write_field_mem(f->location == EX_NODE ? w->gnode : w->gcell, w->path,
+                                   f->location == EX_NODE ? "/node" : "/cell", f, values, n_rows, w->io.fault);
+        if (rc == CM_OK && w->keep) rc = keep_add(w, f, n_rows);
+    }
     /* Input errors leave the file intact; I/O errors leave it in an unknown state. */
     if (rc == CM_ERR_IO || rc == CM_ERR_NOMEM) {
         w->failed = rc;
@@ -123,6 +299,11 @@ int ex_writer_commit(ex_writer *w)
         else snprintf(why, sizeof why, "cannot write %.1000s", w->path);
         ex_writer_abort(w);
         CM_FAIL(CM_ERR_IO, "%s; not published", why);
+    }
+    if (w->reuse && w->nput != w->keep->nf) { /* the kept file's other fields would be the last file's */
+        int got = w->nput, of = w->keep->nf;
+        ex_writer_abort(w);
+        CM_FAIL(CM_ERR_INTERNAL, "a kept exchange file given %d of its %d fields; not published", got, of);
     }
     void *img = NULL;
     size_t len = 0;

@@ -40,6 +40,22 @@ int ex_writer_commit(ex_writer *w);
 /* Discard the temporary and free w (accepts NULL). */
 void ex_writer_abort(ex_writer *w);
 
+/* A file kept open in memory from one commit to the next (the coupler's exchange files of
+ * one kind, one a step, all of one layout): ex_writer_open_kept(k, ...) with the names of
+ * the fields that will be put, in order. When k holds a file of that layout (the header's
+ * kind, producer, scene, scheme, stress_sign, n_cells, n_nodes and those fields), the
+ * writer overwrites its root's step, iteration, time_s and dt_s and, put by put, its
+ * datasets, and commit publishes its image (no new HDF5 file: H5Fcreate's set-up is most of
+ * a small file's cost); else it makes a new file as ex_writer_open does and k keeps it after
+ * the commit. The puts are checked as ever (rows, finite values, the fault site); a put out
+ * of the layout's order, or a commit with fields missing, is an error (CM_ERR_INTERNAL). A
+ * failed put, commit or abort drops the kept file. k NULL: ex_writer_open. */
+typedef struct ex_writer_keep ex_writer_keep;
+int ex_writer_keep_create(ex_writer_keep **out);
+void ex_writer_keep_free(ex_writer_keep *k);
+int ex_writer_open_kept(ex_writer_keep *k, const char *path, const ex_header *h, const cm_io *io, int nf,
+                        const char *const *names, ex_writer **out);
+
 /* The temporary file name commit writes (for tests and messages; it exists only inside
  * commit). */
 const char *ex_writer_tmpname(const ex_writer *w);

@@ -316,9 +316,16 @@ int ex_xblock_decode(const char *buf, size_t len, const char *what, ex_xblock **
 
 int ex_xblock_write_file(const ex_xblock *b, const char *path, const cm_io *io)
 {
+    return ex_xblock_write_file_kept(b, path, io, NULL);
+}
+
+int ex_xblock_write_file_kept(const ex_xblock *b, const char *path, const cm_io *io, ex_writer_keep *keep)
+{
     ex_writer *w = NULL;
     ex_header h = b->h;
-    CM_TRY(ex_writer_open(path, &h, io, &w));
+    const char *names[EX_XBLOCK_MAX_FIELDS];
+    for (int i = 0; i < b->nf; i++) names[i] = b->f[i].d->name;
+    CM_TRY(ex_writer_open_kept(keep, path, &h, io, b->nf, names, &w));
     int rc = CM_OK;
     for (int i = 0; i < b->nf && !rc; i++) {
         const xfield *f = &b->f[i];

@@ -36,6 +36,7 @@
 #include "common/fsutil.h"
 #include "exchange/fields.h"
 #include "exchange/header.h"
+#include "exchange/writer.h"
 
 #define EX_XBLOCK_VERSION 1   /* the wire form's layout; bump when it changes */
 #define EX_XBLOCK_MAX_FIELDS 256
@@ -65,6 +66,10 @@ int ex_xblock_decode(const char *buf, size_t len, const char *what, ex_xblock **
 
 /* The block as an exchange file at path (ex_writer: atomic, io's durability and faults). */
 int ex_xblock_write_file(const ex_xblock *b, const char *path, const cm_io *io);
+/* The same through a kept writer (exchange/writer.h ex_writer_open_kept: the file of the
+ * last call with the same layout overwritten in memory, not made again; keep NULL: as
+ * ex_xblock_write_file). The file written is the same. */
+int ex_xblock_write_file_kept(const ex_xblock *b, const char *path, const cm_io *io, ex_writer_keep *keep);
 /* Every field of an exchange file (ex_reader's checks and the schema's ranges). */
 int ex_xblock_read_file(const char *path, ex_xblock **out);
 

@@ -240,3 +240,60 @@ TEST(ex_xblock_batch_alone_refuses_export_dash)
     CHECK_INT(t_run(out, sizeof out, "%s/mechsim batch %s", t_bin(), ini), 2);
     CHECK_MSG(t_contains(out, "e.ini:2: export") && t_contains(out, "mechsim serve"), "%s", out);
 }
+
+/* A block like sample()'s at step n, its values moved with n (a file of the same layout);
+ * other: another layout (another scheme and one cell more). */
+static ex_xblock *sample_at(int n, int other)
+{
+    const int nc = other ? NC + 1 : NC;
+    ex_header h;
+    ex_header_init(&h, EX_KIND_FLOW_TO_MECH);
+    snprintf(h.producer, sizeof h.producer, "flowsim test");
+    snprintf(h.scene, sizeof h.scene, "xblock");
+    snprintf(h.scheme, sizeof h.scheme, "%s", other ? "iterative" : "jacobian");
+    h.step = n;
+    h.iteration = n % 3;
+    h.time_s = 100.0 * n / 3.0;
+    h.dt_s = 1.0 / (n + 1);
+    h.n_cells = nc;
+    ex_xblock *b = NULL;
+    CHECK_INT(ex_xblock_create(&h, &b), CM_OK);
+    static const char *const names[5] = {"pressure_aqueous", "pressure_gas", "pore_pressure_effective", "sat_aqueous",
+                                         "sat_gas"};
+    for (int f = 0; f < 5; f++) {
+        double v[NC + 1];
+        for (int c = 0; c < nc; c++) v[c] = f < 3 ? 1e6 * (1 + c / 3.0) + n / 7.0 + f : (c + n) / 17.0 / 2;
+        CHECK_INT(ex_xblock_put(b, names[f], v, nc), CM_OK);
+    }
+    int32_t ps[NC + 1] = {1, 1, 2, 2, 1 + n % 2, 1};
+    CHECK_INT(ex_xblock_put_int(b, "phase_state", ps, nc), CM_OK);
+    return b;
+}
+
+/* The kept writer (exchange/writer.h ex_writer_open_kept): files of one layout written
+ * through it read back exactly as written (header and every value), as one written alone
+ * does, pass `exchange check`, and so do files after a change of layout (another scheme, a
+ * cell more) and back. */
+TEST(ex_xblock_kept_writer_writes_the_same_files)
+{
+    ex_writer_keep *k = NULL;
+    CHECK_INT(ex_writer_keep_create(&k), CM_OK);
+    if (!k) return;
+    char path[4096], fresh[4096], out[8192];
+    static const int other[8] = {0, 0, 0, 1, 1, 0, 0, 0};
+    for (int n = 0; n < 8; n++) {
+        ex_xblock *b = sample_at(n, other[n]);
+        snprintf(path, sizeof path, "%s/kept_%d.h5", t_tmpdir(), n);
+        snprintf(fresh, sizeof fresh, "%s/fresh_%d.h5", t_tmpdir(), n);
+        CHECK_INT(ex_xblock_write_file_kept(b, path, NULL, k), CM_OK);
+        CHECK_INT(ex_xblock_write_file(b, fresh, NULL), CM_OK);
+        ex_xblock *c = NULL;
+        CHECK_MSG(ex_xblock_read_file(path, &c) == CM_OK, "step %d: %s", n, cm_error_msg());
+        if (c) same_blocks(b, c);
+        ex_xblock_free(c);
+        CHECK_MSG(t_run(out, sizeof out, "%s/exchange check %s && %s/exchange diff %s %s --rtol 0 --atol 0", t_bin(), path,
+                        t_bin(), path, fresh) == 0, "step %d: %s", n, out);
+        ex_xblock_free(b);
+    }
+    ex_writer_keep_free(k);
+}
