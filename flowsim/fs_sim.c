@@ -1403,7 +1403,8 @@ static double step_length(const fs_sim *s)
     return dt;
 }
 
-int fs_sim_step_begin(fs_sim *s)
+/* The step's start; pv, st (may be NULL): Newton's first iterate instead of the state. */
+static int step_begin(fs_sim *s, const double *pv, const int *st)
 {
     int q = s->neq;
     memcpy(s->x_old, s->x, sizeof(double) * (size_t)s->n * NV);
@@ -1411,16 +1412,27 @@ int fs_sim_step_begin(fs_sim *s)
     for (int c = 0; c < s->n; c++)
         for (int k = 0; k < q; k++) s->acc_old[NA * c + k] = s->sec[c].acc[k];
     fs_sim_inventory(s, s->inv_before);
+    int refresh = 0;
     if (s->mech_pending) { /* after the old-time snapshot: see fs_sim_queue_mech */
         apply_mech(s);
-        CM_TRY(fs_sim_refresh(s));
+        refresh = 1;
     }
+    if (pv) { /* the secondaries once, at the first iterate (those of the state would be overwritten) */
+        memcpy(s->x, pv, sizeof(double) * (size_t)s->n * NV);
+        memcpy(s->st, st, sizeof(int) * (size_t)s->n);
+        refresh = 1;
+    }
+    if (refresh) CM_TRY(fs_sim_refresh(s));
     s->dt_req = s->dt;
     s->dt = step_length(s);
     s->in_step = 1;
     s->step_iters = 0;
     return CM_OK;
 }
+
+int fs_sim_step_begin(fs_sim *s) { return step_begin(s, NULL, NULL); }
+
+int fs_sim_step_begin_from(fs_sim *s, const double *pv, const int *st) { return step_begin(s, pv, st); }
 
 /* The converged step in progress becomes the new state: time, balances, next dt. */
 static void accept_step(fs_sim *s, int iters)

@@ -75,6 +75,11 @@ int fs_sim_step(fs_sim *s);
  * fs_sim_step_continue(s, k): the PVs were replaced by an iterate that already took k
  * iterations (read from a file after fs_sim_step_begin, then fs_sim_refresh). */
 int fs_sim_step_begin(fs_sim *s);
+/* The same with Newton's first iterate set to pv, st (n x FS_NEQ_MAX values, n states: a warm
+ * start's recorded end state), the secondaries computed once, at it: as fs_sim_step_begin,
+ * then the PVs and states replaced and fs_sim_refresh, without the refresh at the state that
+ * a queued mechanics update needs there. */
+int fs_sim_step_begin_from(fs_sim *s, const double *pv, const int *st);
 /* Phase switches of each cell in the step in progress (the oscillation lock's memory;
  * an iterate file carries it). */
 int *fs_sim_flips(fs_sim *s);

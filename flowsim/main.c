@@ -223,15 +223,13 @@ static int warm_steps(fs_sim *s, const warm_plan *w, fs_production *prod, warm_p
     *ok = 0;
     for (int i = 0; i < w->nsub; i++) {
         fs_sim_set_time(s, fs_sim_time(s), w->dt[i]);
-        int rc = fs_sim_step_begin(s);
+        /* Newton from the recorded end state (the secondaries once, there) */
+        int rc = fs_sim_step_begin_from(s, w->pv + (size_t)i * n * FS_NEQ_MAX, w->st + (size_t)i * n);
         if (rc) { cm_error_clear(); return CM_OK; }
         if (fabs(fs_sim_dt(s) - w->dt[i]) > 1e-12 * w->dt[i]) { cm_error_clear(); return CM_OK; }
-        memcpy(fs_sim_pv(s), w->pv + (size_t)i * n * FS_NEQ_MAX, sizeof(double) * (size_t)n * FS_NEQ_MAX);
-        memcpy(fs_sim_states(s), w->st + (size_t)i * n, sizeof(int) * (size_t)n);
         int conv = 0;
         double norm = 0;
-        rc = fs_sim_refresh(s);
-        if (!rc) rc = fs_sim_iterate(s, 1 << 30, &conv, &norm);
+        rc = fs_sim_iterate(s, 1 << 30, &conv, &norm);
         if (rc || !conv) { cm_error_clear(); return CM_OK; } /* not converged, or a bad state: cold */
         if (prod) fs_production_step(prod, s);
         warm_record(np, s);
