@@ -320,11 +320,9 @@ int ex_h5_exists(hid_t loc, const char *path)
 
 /* ---- attributes ---------------------------------------------------------------- */
 
-static int attr_put(hid_t obj, const char *file, const char *name, hid_t ftype, hid_t mtype,
-                    hid_t space, const void *buf)
+/* buf written to the attribute a (created or opened: < 0 when that failed), then closed. */
+static int attr_write(hid_t a, const char *file, const char *name, hid_t mtype, const void *buf)
 {
-    if (H5Aexists(obj, name) > 0) H5Adelete(obj, name);
-    hid_t a = H5Acreate2(obj, name, ftype, space, H5P_DEFAULT, H5P_DEFAULT);
     herr_t w = a >= 0 ? H5Awrite(a, mtype, buf) : -1;
     if (a >= 0) H5Aclose(a);
     if (w < 0) {
@@ -335,19 +333,18 @@ static int attr_put(hid_t obj, const char *file, const char *name, hid_t ftype, 
     return CM_OK;
 }
 
+static int attr_put(hid_t obj, const char *file, const char *name, hid_t ftype, hid_t mtype,
+                    hid_t space, const void *buf)
+{
+    if (H5Aexists(obj, name) > 0) H5Adelete(obj, name);
+    return attr_write(H5Acreate2(obj, name, ftype, space, H5P_DEFAULT, H5P_DEFAULT), file, name, mtype, buf);
+}
+
 int ex_h5_attr_set_num(hid_t obj, const char *file, const char *name, hid_t mtype, const void *v)
 {
     /* an attribute of the file's own making (a kept writer: exchange/writer.c), overwritten in
      * place: its type and shape stay, so the object header keeps its size */
-    hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
-    herr_t w = a >= 0 ? H5Awrite(a, mtype, v) : -1;
-    if (a >= 0) H5Aclose(a);
-    if (w < 0) {
-        char what[160];
-        snprintf(what, sizeof what, "attribute %s", name);
-        return ex_h5_write_failed(file, what);
-    }
-    return CM_OK;
+    return attr_write(H5Aopen(obj, name, H5P_DEFAULT), file, name, mtype, v);
 }
 
 int ex_h5_attr_put_str(hid_t obj, const char *file, const char *name, const char *val)

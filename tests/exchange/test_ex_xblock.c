@@ -17,19 +17,25 @@
 
 enum { NC = 5 };
 
+/* A flow_to_mech header of the tests' blocks. */
+static void sample_header(ex_header *h, const char *scheme, int64_t step, int32_t iter, double t, double dt, int64_t nc)
+{
+    ex_header_init(h, EX_KIND_FLOW_TO_MECH);
+    snprintf(h->producer, sizeof h->producer, "flowsim test");
+    snprintf(h->scene, sizeof h->scene, "xblock");
+    snprintf(h->scheme, sizeof h->scheme, "%s", scheme);
+    h->step = step;
+    h->iteration = iter;
+    h->time_s = t;
+    h->dt_s = dt;
+    h->n_cells = nc;
+}
+
 /* A flow_to_mech block with its required fields, values that need all 17 digits. */
 static ex_xblock *sample(void)
 {
     ex_header h;
-    ex_header_init(&h, EX_KIND_FLOW_TO_MECH);
-    snprintf(h.producer, sizeof h.producer, "flowsim test");
-    snprintf(h.scene, sizeof h.scene, "xblock");
-    snprintf(h.scheme, sizeof h.scheme, "jacobian");
-    h.step = 7;
-    h.iteration = 3;
-    h.time_s = 86400.0 / 3.0;
-    h.dt_s = 123.4567891234;
-    h.n_cells = NC;
+    sample_header(&h, "jacobian", 7, 3, 86400.0 / 3.0, 123.4567891234, NC);
     ex_xblock *b = NULL;
     CHECK_INT(ex_xblock_create(&h, &b), CM_OK);
     static const char *const names[5] = {"pressure_aqueous", "pressure_gas", "pore_pressure_effective", "sat_aqueous",
@@ -247,15 +253,7 @@ static ex_xblock *sample_at(int n, int other)
 {
     const int nc = other ? NC + 1 : NC;
     ex_header h;
-    ex_header_init(&h, EX_KIND_FLOW_TO_MECH);
-    snprintf(h.producer, sizeof h.producer, "flowsim test");
-    snprintf(h.scene, sizeof h.scene, "xblock");
-    snprintf(h.scheme, sizeof h.scheme, "%s", other ? "iterative" : "jacobian");
-    h.step = n;
-    h.iteration = n % 3;
-    h.time_s = 100.0 * n / 3.0;
-    h.dt_s = 1.0 / (n + 1);
-    h.n_cells = nc;
+    sample_header(&h, other ? "iterative" : "jacobian", n, n % 3, 100.0 * n / 3.0, 1.0 / (n + 1), nc);
     ex_xblock *b = NULL;
     CHECK_INT(ex_xblock_create(&h, &b), CM_OK);
     static const char *const names[5] = {"pressure_aqueous", "pressure_gas", "pore_pressure_effective", "sat_aqueous",
