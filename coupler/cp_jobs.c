@@ -44,7 +44,7 @@ static void tally_add(cp_jobs_tally *a, const cp_jobs_tally *b)
     for (int q = 0; q < 5; q++) a->bal[q] = fmax(a->bal[q], b->bal[q]);
 }
 
-static void tally_zero(cp_jobs_tally *t)
+void cp_jobs_tally_init(cp_jobs_tally *t)
 {
     memset(t, 0, sizeof *t);
     for (int q = 0; q < 5; q++) t->bal[q] = -1; /* below any balance (cp_protocol.c: 0 or -1 unsolved) */
@@ -54,28 +54,28 @@ int cp_jobs_create(cp_jobs **out)
 {
     *out = calloc(1, sizeof **out);
     if (!*out) CM_FAIL(CM_ERR_NOMEM, "out of memory");
-    tally_zero(&(*out)->tally);
+    cp_jobs_tally_init(&(*out)->tally);
     return CM_OK;
 }
 
-/* Run one job on the thread, its outcome recorded under mu. */
-static void run_job(cp_jobs *j, job *jb)
+/* Run one job (on the thread, or on the caller's when there is none), its outcome recorded
+ * under mu once the thread is up. */
+static void run_job(cp_jobs *j, int kind, int (*fn)(void *ctx, cp_jobs_tally *out), void *ctx)
 {
     cp_jobs_tally t;
-    tally_zero(&t);
+    cp_jobs_tally_init(&t);
     double t0 = cm_wall_s();
     cm_error_clear();
-    int rc = jb->fn(jb->ctx, &t);
+    int rc = fn(ctx, &t);
     double w = cm_wall_s() - t0;
-    pthread_mutex_lock(&j->mu);
-    j->wall[jb->kind ? 1 : 0] += w;
+    if (j->up) pthread_mutex_lock(&j->mu);
+    j->wall[kind ? 1 : 0] += w;
     tally_add(&j->tally, &t);
     if (rc && !j->rc) {
         j->rc = rc;
         cp_sfmt(j->msg, sizeof j->msg, "%s", cm_error_msg());
     }
-    pthread_mutex_unlock(&j->mu);
-    free(jb);
+    if (j->up) pthread_mutex_unlock(&j->mu);
 }
 
 static void *thread_main(void *vp)
@@ -90,7 +90,8 @@ static void *thread_main(void *vp)
         if (!j->head) j->tail = NULL;
         j->running = 1;
         pthread_mutex_unlock(&j->mu);
-        run_job(j, jb);
+        run_job(j, jb->kind, jb->fn, jb->ctx);
+        free(jb);
         pthread_mutex_lock(&j->mu);
         j->running = 0;
         pthread_cond_broadcast(&j->cv);
@@ -141,21 +142,8 @@ int cp_jobs_add(cp_jobs *j, int kind, int (*fn)(void *ctx, cp_jobs_tally *out), 
         while (j->head || j->running) pthread_cond_wait(&j->cv, &j->mu);
         pthread_mutex_unlock(&j->mu);
     }
-    cp_jobs_tally t;
-    tally_zero(&t);
-    double t0 = cm_wall_s();
-    cm_error_clear();
-    int rc = fn(ctx, &t);
-    double w = cm_wall_s() - t0;
-    if (j->up) pthread_mutex_lock(&j->mu);
-    j->wall[kind ? 1 : 0] += w;
-    tally_add(&j->tally, &t);
-    if (rc && !j->rc) {
-        j->rc = rc;
-        cp_sfmt(j->msg, sizeof j->msg, "%s", cm_error_msg());
-    }
-    if (j->up) pthread_mutex_unlock(&j->mu);
     free(jb);
+    run_job(j, kind, fn, ctx);
     return 1;
 }
 
@@ -176,8 +164,8 @@ int cp_jobs_wait(cp_jobs *j, double *waited, double wall[2], cp_jobs_tally *tall
     wall[0] = j->wall[0];
     wall[1] = j->wall[1];
     j->wall[0] = j->wall[1] = 0;
-    if (tally) tally_add(tally, &j->tally);
-    tally_zero(&j->tally);
+    if (tally) *tally = j->tally;
+    cp_jobs_tally_init(&j->tally);
     int rc = j->rc;
     if (rc && msg && n) cp_sfmt(msg, n, "%s", j->msg);
     j->rc = CM_OK;

@@ -9,7 +9,7 @@
  * cp_jobs_add returns 1). A job owns ctx (frees it) and may add to *out, the queue's tally of
  * the calls' figures, which the caller takes at cp_jobs_wait. cp_jobs_wait returns when every
  * job queued so far has run: the time it waited, the jobs' own wall time since the last wait
- * by kind (0, 1: the caller's meaning), the tally (added to *tally), and the first failure
+ * by kind (0, 1: the caller's meaning), the tally since the last wait (*tally set), and the first failure
  * since the last wait (status returned, its message copied; CM_OK when none). The status
  * and message of a job are its thread's (common/status.h keeps one a thread).
  * cp_jobs_free runs what is queued, then ends the thread. No state outside the struct.
@@ -28,6 +28,9 @@ typedef struct {
     long newton, flow_substeps;
     double bal[5];
 } cp_jobs_tally;
+
+/* A tally of nothing yet: zero figures, the balances below any (-1). */
+void cp_jobs_tally_init(cp_jobs_tally *t);
 
 int cp_jobs_create(cp_jobs **out);
 void cp_jobs_free(cp_jobs *j);

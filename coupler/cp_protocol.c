@@ -12,8 +12,6 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
-#include <pthread.h>
-#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -76,6 +74,43 @@ struct cp_protocol {
     char ov_msg[2048];
 };
 
+/* A call's figures (cp_call_info) as its caller counts them: flowsim's Newton time, Newton
+ * iterations, time steps and balances (flow), or mechsim's solve time; then the child's
+ * file work io and the rest of its wall time other. */
+static void tally_call(const cp_call_info *ci, int flow, cp_jobs_tally *t)
+{
+    if (flow) {
+        t->w_flow += ci->wall_compute;
+        t->newton += (long)ci->newton;
+        t->flow_substeps += (long)ci->substeps;
+        for (int q = 0; q < 5; q++) t->bal[q] = fmax(t->bal[q], ci->bal[q]);
+    } else t->w_mech += ci->wall_compute;
+    t->w_io += ci->wall_io;
+    t->w_other += fmax(ci->wall_child - ci->wall_compute - ci->wall_io, 0.0);
+}
+
+/* A tally added to the run's record. */
+static void tally_to(cp_progress *acc, const cp_jobs_tally *t)
+{
+    acc->w_flow += t->w_flow;
+    acc->w_mech += t->w_mech;
+    acc->w_io += t->w_io;
+    acc->w_other += t->w_other;
+    acc->w_spawn += t->w_spawn;
+    acc->newton += t->newton;
+    acc->flow_substeps += t->flow_substeps;
+    for (int q = 0; q < 5; q++) acc->bal[q] = fmax(acc->bal[q], t->bal[q]);
+}
+
+/* A call's figures added to the run's record at once (its summary parsed on the loop's thread). */
+static void account_call(cp_progress *acc, const cp_call_info *ci, int flow)
+{
+    cp_jobs_tally t;
+    cp_jobs_tally_init(&t);
+    tally_call(ci, flow, &t);
+    tally_to(acc, &t);
+}
+
 /* The first failure is the one the flush reports. */
 static void overlap_keep(cp_protocol *pr, int rc, const char *msg)
 {
@@ -129,8 +164,6 @@ static void jobs_join(cp_protocol *pr, cp_progress *acc)
     if (!cp_jobs_pending(pr->jobs)) return;
     double waited, wall[2];
     cp_jobs_tally t;
-    memset(&t, 0, sizeof t);
-    for (int q = 0; q < 5; q++) t.bal[q] = -1;
     char msg[2048];
     int rc = cp_jobs_wait(pr->jobs, &waited, wall, &t, msg, sizeof msg);
     double wio = pr->commit_queued ? fmin(waited, wall[0]) : 0.0;
@@ -139,14 +172,7 @@ static void jobs_join(cp_protocol *pr, cp_progress *acc)
     acc->w_other += waited - wio;
     acc->w_overlap += fmax(wall[0] - wio, 0.0);
     acc->w_overlap_other += fmax(wall[1] - (waited - wio), 0.0);
-    acc->w_flow += t.w_flow;
-    acc->w_mech += t.w_mech;
-    acc->w_io += t.w_io;
-    acc->w_other += t.w_other;
-    acc->w_spawn += t.w_spawn;
-    acc->newton += t.newton;
-    acc->flow_substeps += t.flow_substeps;
-    for (int q = 0; q < 5; q++) acc->bal[q] = fmax(acc->bal[q], t.bal[q]);
+    tally_to(acc, &t);
     overlap_keep(pr, rc, msg);
 }
 
@@ -198,7 +224,7 @@ int cp_protocol_create(const cp_config *c, const char *run, const char *scene, c
     int rc = cp_jobs_create(&pr->jobs);
     if (!rc && access(pr->flowsim, X_OK) != 0)
         rc = cm_error_set_at(__FILE__, __LINE__, CM_ERR_IO, "program %s not found (or not executable)", pr->flowsim);
-    else if (access(pr->mechsim, X_OK) != 0)
+    else if (!rc && access(pr->mechsim, X_OK) != 0)
         rc = cm_error_set_at(__FILE__, __LINE__, CM_ERR_IO, "program %s not found (or not executable)", pr->mechsim);
     if (rc) { cp_jobs_free(pr->jobs); free(pr); return rc; }
     *out = pr;
@@ -401,14 +427,7 @@ static int run_summary(void *vj, cp_jobs_tally *t)
     cp_call_info ci;
     memset(&ci, 0, sizeof ci);
     call_figures(sm, &ci);
-    if (j->keep == 0) {
-        t->w_flow += ci.wall_compute;
-        t->newton += (long)ci.newton;
-        t->flow_substeps += (long)ci.substeps;
-        for (int q = 0; q < 5; q++) t->bal[q] = fmax(t->bal[q], ci.bal[q]);
-    } else t->w_mech += ci.wall_compute;
-    t->w_io += ci.wall_io;
-    t->w_other += fmax(ci.wall_child - ci.wall_compute - ci.wall_io, 0.0);
+    tally_call(&ci, j->keep == 0, t);
     round_trip(j->rt, j->ww, ci.wall_child, &t->w_other, &t->w_spawn);
     ex_summary_free(pr->sum_doc[j->keep]);
     pr->sum_doc[j->keep] = sm;
@@ -543,13 +562,6 @@ static int launch(cp_protocol *pr, const ex_argv *v, const char *log, const char
     return fout ? take_frame(wk, what, who, log, fout, acc) : CM_OK;
 }
 
-/* A call's wall time outside its compute: its file work io, the rest other (cp_call_info). */
-static void child_walls(cp_progress *acc, const cp_call_info *ci)
-{
-    acc->w_io += ci->wall_io;
-    acc->w_other += fmax(ci->wall_child - ci->wall_compute - ci->wall_io, 0.0);
-}
-
 int cp_protocol_mech_run(cp_protocol *pr, const char *out, const char *log, cp_progress *acc)
 {
     char js[CP_PATHN];
@@ -561,8 +573,7 @@ int cp_protocol_mech_run(cp_protocol *pr, const char *out, const char *log, cp_p
     memset(&ci, 0, sizeof ci);
     acc->mech_calls++;
     CM_TRY(launch(pr, &v, log, js, "mechsim run", &ci, acc, NULL, NULL, NULL, -1));
-    acc->w_mech += ci.wall_compute;
-    child_walls(acc, &ci);
+    account_call(acc, &ci, 0);
     return CM_OK;
 }
 
@@ -620,11 +631,7 @@ int cp_protocol_flow(cp_protocol *pr, const cp_flow_call *fc, cp_progress *acc)
     pr->flow_kept = a.defer_save && pr->via_worker && !c->newton_granular;
     pr->flow_converged = ci.flow_converged;
     if (ci.deferred) return CM_OK; /* its figures come with its summary, on the job thread */
-    acc->w_flow += ci.wall_compute;
-    child_walls(acc, &ci);
-    acc->newton += (long)ci.newton;
-    acc->flow_substeps += (long)ci.substeps;
-    for (int q = 0; q < 5; q++) acc->bal[q] = fmax(acc->bal[q], ci.bal[q]);
+    account_call(acc, &ci, 1);
     return CM_OK;
 }
 
@@ -773,10 +780,7 @@ int cp_protocol_mech(cp_protocol *pr, const cp_mech_call *mc, cp_progress *acc, 
         if (!rc) rc = lrc;
     }
     if (rc) return rc;
-    if (!ci.deferred) { /* else its figures come with its summary, on the job thread */
-        acc->w_mech += ci.wall_compute;
-        child_walls(acc, &ci);
-    }
+    if (!ci.deferred) account_call(acc, &ci, 0); /* else they come with its summary, on the job thread */
     if (ci_out) *ci_out = ci;
     if (summary) cp_sfmt(summary, nsum, "%s", js);
     return CM_OK;

@@ -873,6 +873,9 @@ static void ctx_free(cp_ctx *x)
     ex_writer_keep_free(x->keep_f2m);
     ex_writer_keep_free(x->keep_m2f);
     x->keep_f2m = x->keep_m2f = NULL;
+    cp_kept_summaries_free(&x->pend.sums); /* a failed accept's (a commit frees its own) */
+    ex_xblock_free(x->pend.f2m);
+    x->pend.f2m = NULL;
     double *arr[] = {x->f_p, x->f_pa, x->f_pg, x->f_t, x->f_sa, x->f_sg, x->f_sh, x->f_si,
                      x->m_phi, x->m_cfs, x->x_in, x->p_prev, x->phi_out_prev, x->ts_p1, x->ts_p2,
                      x->mp_in, x->mp_out, x->st_phi, x->st_p, x->pr_phi, x->pr_p};

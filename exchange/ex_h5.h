@@ -118,6 +118,9 @@ int ex_h5_write_field(hid_t g, const char *file, const char *gpath, const ex_fie
  * reservation's property-list queries (~57k instructions a field, callgrind) are skipped. */
 int ex_h5_write_field_mem(hid_t g, const char *file, const char *gpath, const ex_field_desc *f,
                           const void *data, int64_t n_rows, cm_fault *fault);
+/* The values a field is given, checked as a write checks them: finite (CM_ERR_NUMERIC naming
+ * the row), present when there are rows (CM_ERR_INPUT). */
+int ex_h5_check_field_values(const char *file, const ex_field_desc *f, const void *data, int64_t n_rows);
 
 /* Read field f from group g, checking presence, class, rank, rows == n_rows, ncomp,
  * `units` and `location` against the registry. CM_ERR_FORMAT naming file and field. */

@@ -602,6 +602,20 @@ int ex_h5_read_as_f64(hid_t loc, const char *file, const char *path, double **ou
 static int write_field(hid_t g, const char *file, const char *gpath, const ex_field_desc *f, const void *data,
                        int64_t n_rows, cm_fault *fault, int reserve);
 
+int ex_h5_check_field_values(const char *file, const ex_field_desc *f, const void *data, int64_t n_rows)
+{
+    size_t count = (size_t)n_rows * (size_t)f->ncomp;
+    if (f->dtype == EX_FLOAT64 && data) {
+        const double *v = data;
+        for (size_t i = 0; i < count; i++)
+            if (!isfinite(v[i]))
+                CM_FAIL(CM_ERR_NUMERIC, "%s: field '%s': non-finite value %g at row %zu", file,
+                        f->name, v[i], i / (size_t)f->ncomp);
+    }
+    if (count && !data) CM_FAIL(CM_ERR_INPUT, "%s: field '%s': no data", file, f->name);
+    return CM_OK;
+}
+
 int ex_h5_write_field(hid_t g, const char *file, const char *gpath, const ex_field_desc *f,
                       const void *data, int64_t n_rows, cm_fault *fault)
 {
@@ -623,14 +637,7 @@ static int write_field(hid_t g, const char *file, const char *gpath, const ex_fi
                 f->name);
     H5Eclear2(H5E_DEFAULT);
     size_t count = (size_t)n_rows * (size_t)f->ncomp;
-    if (f->dtype == EX_FLOAT64) {
-        const double *v = data;
-        for (size_t i = 0; i < count; i++)
-            if (!isfinite(v[i]))
-                CM_FAIL(CM_ERR_NUMERIC, "%s: field '%s': non-finite value %g at row %zu", file,
-                        f->name, v[i], i / (size_t)f->ncomp);
-    }
-    if (count && !data) CM_FAIL(CM_ERR_INPUT, "%s: field '%s': no data", file, f->name);
+    CM_TRY(ex_h5_check_field_values(file, f, data, n_rows));
     if (reserve) CM_TRY(ex_h5_reserve(g, file, (uint64_t)count * 8 + 8192));
     hsize_t dims[2] = {(hsize_t)n_rows, (hsize_t)f->ncomp};
     hid_t s = H5Screate_simple(f->ncomp > 1 ? 2 : 1, dims, NULL);

@@ -10,7 +10,6 @@
 #include "common/status.h"
 
 #include <errno.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -41,31 +40,22 @@ struct ex_writer {
     int nput;
 };
 
-/* Close every object, then the in-memory file; keep: hand back its image (*img, *len). */
 static void keep_drop(ex_writer_keep *k);
 
+/* Close every object, then the in-memory file; keep: hand back its image (*img, *len). */
 static int writer_close_h5(ex_writer *w, int keep, void **img, size_t *len)
 {
     if (w->keep) {
-        /* a kept writer: the image copied, the file kept open for the next one (dropped on a
-         * failure: the next starts afresh) */
-        int rc = keep && !w->failed ? ex_h5_copy_image(w->file, w->path, img, len) : CM_ERR_IO;
-        if (!keep || rc != CM_OK) {
-            if (w->reuse) keep_drop(w->keep);
-            else {
-                for (int i = 0; i < w->keep->nf; i++) H5Dclose(w->keep->dset[i]);
-                w->keep->nf = 0;
-                if (w->gcell >= 0) H5Gclose(w->gcell);
-                if (w->gnode >= 0) H5Gclose(w->gnode);
-                if (w->file >= 0) H5Fclose(w->file);
-            }
-            H5Eclear2(H5E_DEFAULT);
-        } else if (!w->reuse) { /* the new file is keep's from now on */
+        /* a kept writer: the file is keep's (a new one from now on), the image copied and the
+         * file kept open for the next one, or dropped on a failure (the next starts afresh) */
+        if (!w->reuse) {
             w->keep->file = w->file;
             w->keep->gcell = w->gcell;
             w->keep->gnode = w->gnode;
             w->keep->h = w->h;
         }
+        int rc = keep && !w->failed ? ex_h5_copy_image(w->file, w->path, img, len) : CM_ERR_IO;
+        if (!keep || rc != CM_OK) keep_drop(w->keep);
         w->file = w->gcell = w->gnode = H5I_INVALID_HID;
         return keep ? rc : CM_OK;
     }
@@ -150,14 +140,7 @@ static int reuse_put(ex_writer *w, const ex_field_desc *f, const void *values, i
     if (i >= k->nf || strcmp(k->names[i], f->name) || k->rows[i] != n_rows)
         CM_FAIL(CM_ERR_INTERNAL, "%s: field '%s' is not the kept file's field %d", w->path, f->name, i);
     size_t count = (size_t)n_rows * (size_t)f->ncomp;
-    if (f->dtype == EX_FLOAT64) {
-        const double *v = values;
-        for (size_t j = 0; j < count; j++)
-            if (!isfinite(v[j]))
-                CM_FAIL(CM_ERR_NUMERIC, "%s: field '%s': non-finite value %g at row %zu", w->path, f->name, v[j],
-                        j / (size_t)f->ncomp);
-    }
-    if (count && !values) CM_FAIL(CM_ERR_INPUT, "%s: field '%s': no data", w->path, f->name);
+    CM_TRY(ex_h5_check_field_values(w->path, f, values, n_rows));
     if (cm_fault_hit(w->io.fault, "h5write")) CM_FAIL(CM_ERR_IO, "cannot write %s: injected fault (field '%s')", w->path, f->name);
     hid_t mt = f->dtype == EX_INT32 ? H5T_NATIVE_INT32 : H5T_NATIVE_DOUBLE;
     if (count && H5Dwrite(k->dset[i], mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, values) < 0) {

@@ -249,6 +249,8 @@ static void print_zone(const ms_model *m, int z)
  * coupler's iterations of one step all restore the SAV of the last accepted step, which the
  * worker itself saved). Keyed by content, never by name or time, so the copy is what
  * ms_sav_read() would give (ms_sav_clone(): what ms_sav_read() of ms_sav_write() builds). */
+#define BT_N 4 /* batch files a serving session keeps the text of */
+
 struct ms_session {
     int cache_on;
     cm_io io;               /* the program's options for the files the batches write */
@@ -267,7 +269,7 @@ struct ms_session {
         char *path, *text;
         size_t len;
         struct stat st;
-    } bt[4];
+    } bt[BT_N];
     int bt_next;
 };
 
@@ -298,7 +300,7 @@ void ms_session_free(ms_session *s)
 {
     if (!s) return;
     cache_drop(s);
-    for (int i = 0; i < 4; i++) { free(s->bt[i].path); free(s->bt[i].text); }
+    for (int i = 0; i < BT_N; i++) { free(s->bt[i].path); free(s->bt[i].text); }
     ms_model_free(s->acc);
     ms_solver_free(s->solver);
     ex_xblock_free(s->pipe_out);
@@ -502,28 +504,36 @@ int ms_batch_run(const char *path, const cm_io *io, ms_model **model, ms_batch_s
 
 /* The batch file's text (malloc'ed, *len bytes, NUL-ended). A serving session reads a file
  * it read before, with the same identity, size and modification time (one stat), from its
- * copy: the coupler names the same few files at every iteration. */
+ * copy: the coupler names the same few files at every iteration (one entry a path: a
+ * changed file replaces its own). */
 static int read_batch(ms_session *ss, const char *path, char **text, size_t *len)
 {
     struct stat st;
     int have = ss->serving && stat(path, &st) == 0;
-    for (int i = 0; have && i < 4; i++) {
-        const struct stat *c = &ss->bt[i].st;
-        if (!ss->bt[i].path || strcmp(ss->bt[i].path, path) || st.st_ino != c->st_ino || st.st_dev != c->st_dev ||
-            st.st_size != c->st_size || st.st_mtim.tv_sec != c->st_mtim.tv_sec || st.st_mtim.tv_nsec != c->st_mtim.tv_nsec)
-            continue;
-        *text = malloc(ss->bt[i].len + 1);
-        if (!*text) CM_FAIL(CM_ERR_NOMEM, "out of memory");
-        memcpy(*text, ss->bt[i].text, ss->bt[i].len + 1);
-        *len = ss->bt[i].len;
-        return CM_OK;
+    int slot = -1; /* the entry of this path (one a path), whatever its stat said */
+    for (int i = 0; have && slot < 0 && i < BT_N; i++)
+        if (ss->bt[i].path && !strcmp(ss->bt[i].path, path)) slot = i;
+    if (slot >= 0) {
+        const struct stat *c = &ss->bt[slot].st;
+        if (st.st_ino == c->st_ino && st.st_dev == c->st_dev && st.st_size == c->st_size &&
+            st.st_mtim.tv_sec == c->st_mtim.tv_sec && st.st_mtim.tv_nsec == c->st_mtim.tv_nsec) {
+            int i = slot;
+            *text = malloc(ss->bt[i].len + 1);
+            if (!*text) CM_FAIL(CM_ERR_NOMEM, "out of memory");
+            memcpy(*text, ss->bt[i].text, ss->bt[i].len + 1);
+            *len = ss->bt[i].len;
+            return CM_OK;
+        }
     }
     CM_TRY(cm_read_file(path, text, len));
     /* kept for the next calls, under what stat said before the read (a file changed since
      * is read again next time); best effort: a copy that cannot be made is no error */
     if (!have) return CM_OK;
-    int i = ss->bt_next;
-    ss->bt_next = (i + 1) % 4;
+    int i = slot;
+    if (i < 0) {
+        i = ss->bt_next;
+        ss->bt_next = (i + 1) % BT_N;
+    }
     free(ss->bt[i].path);
     free(ss->bt[i].text);
     ss->bt[i].path = strdup(path);
